@@ -1,0 +1,64 @@
+#pragma once
+// The O(N) kernel of both sparse solvers: the Schur complement S = E D E^T of the rotated
+// sparse QP (paper Sec. V-C; docs/formulation.md, eq. 5.5), block tridiagonal with 6x6 blocks,
+// and its block Cholesky factorisation S = L L^T (eq. 5.6), which can be redone from any
+// block row onwards after the weights of one sample change (eq. 5.7).
+//
+// Block row i = 0..N-1 is the dynamics from sample i to i+1. Stage i holds what enters
+// it: the dynamics of that interval, the rotation of sample i+1, and the diagonal D of the
+// inverse Hessian for the variables of sample i+1 (cbar_{i+1}, 6 entries; 0 for a fixed
+// variable) and for the jerk u_i (2 entries).
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/StdVector>
+
+#include "zmpc/model/lipm.hpp"
+
+namespace zmpc {
+
+using Matrix6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+struct SchurStage {
+  SampleDynamics dynamics;  ///< interval i -> i+1
+  double cos_theta = 1.0;   ///< rotation of sample i+1
+  double sin_theta = 0.0;
+  Vector6 d_state = Vector6::Zero();  ///< D of cbar_{i+1}: (zbar_x, cd_x, cdd_x, zbar_y, ...)
+  Vector2 d_jerk = Vector2::Zero();   ///< D of u_i
+};
+
+class BlockTridiagonalSchur {
+ public:
+  /// Allocates for up to max_blocks block rows.
+  void reserve(int max_blocks);
+  /// Sets N (<= the reserved size); does not allocate.
+  void set_size(int n);
+  int size() const { return n_; }
+  SchurStage& stage(int i) { return stages_[static_cast<std::size_t>(i)]; }
+  const SchurStage& stage(int i) const { return stages_[static_cast<std::size_t>(i)]; }
+
+  /// Forms S and factors block rows first..N-1; rows before `first` keep their factor,
+  /// which is valid when no stage before `first` changed (eq. 5.7). A change of stage j's
+  /// weights affects block rows j and j+1, so refactor from j. Returns false if S is not
+  /// numerically positive definite.
+  bool factor(int first = 0);
+  /// Solves S x = b in place, b holding one 6-vector per block row (6 x N).
+  void solve(Eigen::Ref<Matrix6X> b) const;
+
+  /// Dense S and L, assembled from the blocks (tests only: allocates).
+  Eigen::MatrixXd dense_matrix() const;
+  Eigen::MatrixXd dense_factor() const;
+  /// The blocks S_ii and S_{i+1,i} (eq. 5.5).
+  Matrix6 diagonal_block(int i) const;
+  Matrix6 subdiagonal_block(int i) const;
+
+ private:
+  using Blocks = std::vector<Matrix6, Eigen::aligned_allocator<Matrix6>>;
+  int n_ = 0;
+  std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> stages_;
+  Blocks l_diag_;  ///< L_ii, lower triangular
+  Blocks l_sub_;   ///< L_{i+1,i}
+};
+
+}  // namespace zmpc

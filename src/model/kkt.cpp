@@ -1,0 +1,126 @@
+#include "zmpc/model/kkt.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace zmpc {
+namespace {
+
+// x_k of the solution, k = 0..N (k = 0 is the initial state).
+Vector6 state_at(const Problem& p, const Solution& s, int k) {
+  return k == 0 ? p.initial.stacked() : Vector6(s.state.col(k - 1));
+}
+
+Eigen::Rotation2Dd rotation(const PreviewSample& q) { return Eigen::Rotation2Dd(q.theta); }
+
+}  // namespace
+
+double KktResiduals::max_relative() const {
+  return std::max({stationarity_relative, dynamics_relative, bound_violation,
+                   complementarity_relative});
+}
+
+KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s) {
+  return compute_kkt_residuals(p, s, p.weights);
+}
+
+KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const Weights& w) {
+  KktResiduals r;
+  const int n = p.size();
+  if (s.size() != n || s.jerk.cols() != n || s.dynamics_multiplier.cols() != n ||
+      s.bound_multiplier.cols() != n) {
+    r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
+    r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
+    return r;
+  }
+  const Vector6 q_diag = (Vector6() << w.zmp, w.velocity, w.acceleration, w.zmp, w.velocity,
+                          w.acceleration).finished();
+  for (int k = 1; k <= n; ++k) {
+    const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
+    const SampleDynamics in = p.dynamics(k - 1);  // from sample k-1 to k
+    const Vector6 x = s.state.col(k - 1);
+    const Vector6 lambda = s.dynamics_multiplier.col(k - 1);
+
+    // Dynamics, eq. (2.4): A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k.
+    const Vector6 x_prev = state_at(p, s, k - 1);
+    const Vector6 predicted = in.A6() * x_prev + in.B6() * s.jerk.col(k - 1);
+    const Vector6 predicted_scale = in.A6().cwiseAbs() * x_prev.cwiseAbs() +
+                                    in.B6().cwiseAbs() * s.jerk.col(k - 1).cwiseAbs();
+    const double dyn = (predicted - x).lpNorm<Eigen::Infinity>();
+    r.dynamics = std::max(r.dynamics, dyn);
+    r.dynamics_relative = std::max(
+        r.dynamics_relative, dyn / std::max({1.0, predicted_scale.lpNorm<Eigen::Infinity>(),
+                                             x.lpNorm<Eigen::Infinity>()}));
+
+    // Stationarity in x_k, eq. (2.5): Q x + q - lambda_k + A_k^T lambda_{k+1} - Rbar_k mu_k.
+    Vector6 grad_f = q_diag.cwiseProduct(x);
+    grad_f(0) -= w.zmp * q.zmp_ref.x();
+    grad_f(3) -= w.zmp * q.zmp_ref.y();
+    // Scales are the magnitudes of the summed terms, |A|^T |lambda| etc. (componentwise
+    // backward error): a product that cancels must not shrink its own yardstick.
+    Vector6 coupling = Vector6::Zero(), coupling_scale = Vector6::Zero();
+    if (k < n) {
+      const Matrix6 a = p.dynamics(k).A6();
+      coupling = a.transpose() * s.dynamics_multiplier.col(k);
+      coupling_scale = a.cwiseAbs().transpose() * s.dynamics_multiplier.col(k).cwiseAbs();
+    }
+    const Vector2 mu = s.bound_multiplier.col(k - 1);
+    const Vector2 r_mu = rotation(q) * mu;
+    Vector6 bound_term = Vector6::Zero();
+    bound_term(0) = r_mu.x();
+    bound_term(3) = r_mu.y();
+    const Vector6 st = grad_f - lambda + coupling - bound_term;
+    const double st_norm = st.lpNorm<Eigen::Infinity>();
+    const double st_scale =
+        std::max({1.0, grad_f.lpNorm<Eigen::Infinity>(), lambda.lpNorm<Eigen::Infinity>(),
+                  coupling_scale.lpNorm<Eigen::Infinity>(), mu.lpNorm<Eigen::Infinity>()});
+    r.stationarity = std::max(r.stationarity, st_norm);
+    r.stationarity_relative = std::max(r.stationarity_relative, st_norm / st_scale);
+
+    // Stationarity in u_{k-1}: w_jerk u + B_{k-1}^T lambda_k.
+    const Vector2 ju = w.jerk * s.jerk.col(k - 1);
+    const Vector2 bl = in.B6().transpose() * lambda;
+    const Vector2 bl_scale = in.B6().cwiseAbs().transpose() * lambda.cwiseAbs();
+    const double su = (ju + bl).lpNorm<Eigen::Infinity>();
+    r.stationarity = std::max(r.stationarity, su);
+    r.stationarity_relative = std::max(
+        r.stationarity_relative,
+        su / std::max({1.0, ju.lpNorm<Eigen::Infinity>(), bl_scale.lpNorm<Eigen::Infinity>()}));
+
+    // Bounds on R^T z and complementarity with mu (positive: lower, negative: upper).
+    const Vector2 local = rotation(q).inverse() * Vector2(x(0), x(3));
+    for (int a = 0; a < 2; ++a) {
+      const double lo = q.zmp_min(a), hi = q.zmp_max(a), v = local(a);
+      r.bound_violation = std::max({r.bound_violation, lo - v, v - hi});
+      const double gap = mu(a) > 0.0 ? std::abs(v - lo) : mu(a) < 0.0 ? std::abs(hi - v) : 0.0;
+      const double m = std::abs(mu(a));
+      if (m > 0.0) {
+        r.complementarity = std::max(r.complementarity, m * gap);
+        r.complementarity_relative = std::max(r.complementarity_relative, m * gap / std::max(1.0, m));
+      }
+    }
+  }
+  // NaN anywhere must not read as a small residual.
+  auto poison = [](double& v) { if (std::isnan(v)) v = INFINITY; };
+  poison(r.stationarity), poison(r.dynamics), poison(r.bound_violation);
+  poison(r.complementarity), poison(r.stationarity_relative), poison(r.dynamics_relative);
+  poison(r.complementarity_relative);
+  return r;
+}
+
+double objective(const Problem& p, const Solution& s) {
+  const Weights& w = p.weights;
+  double f = 0.0;
+  for (int k = 1; k <= p.size(); ++k) {
+    const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
+    f += 0.5 * w.jerk * s.jerk.col(k - 1).squaredNorm();
+    f += 0.5 * w.zmp * (s.zmp(k) - q.zmp_ref).squaredNorm();
+    f += 0.5 * w.velocity * s.velocity(k).squaredNorm();
+    f += 0.5 * w.acceleration * s.acceleration(k).squaredNorm();
+  }
+  return f;
+}
+
+}  // namespace zmpc

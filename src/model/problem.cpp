@@ -1,0 +1,119 @@
+#include "zmpc/model/problem.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace zmpc {
+namespace {
+
+// Fills the error once (the first problem found wins) without allocating.
+bool fail(ProblemError& e, int sample, const char* field, double value, const char* what) {
+  e.ok = false;
+  e.sample = sample;
+  e.value = value;
+  if (sample >= 0)
+    std::snprintf(e.message, sizeof e.message, "preview[%d].%s = %.17g: %s", sample, field,
+                  value, what);
+  else
+    std::snprintf(e.message, sizeof e.message, "%s = %.17g: %s", field, value, what);
+  return false;
+}
+
+bool check_coordinate(ProblemError& e, int sample, const char* field, double v,
+                      const ProblemLimits& lim) {
+  if (!std::isfinite(v)) return fail(e, sample, field, v, "must be finite");
+  if (std::abs(v) > lim.max_abs_coordinate)
+    return fail(e, sample, field, v, "is out of range (|value| > max_abs_coordinate)");
+  return true;
+}
+
+bool check_range(ProblemError& e, int sample, const char* field, double v, double lo,
+                 double hi, const char* what) {
+  if (!std::isfinite(v)) return fail(e, sample, field, v, "must be finite");
+  if (!(v >= lo && v <= hi)) return fail(e, sample, field, v, what);
+  return true;
+}
+
+bool check_controllable(ProblemError& e, int sample, double T, double h_next,
+                        const ProblemLimits& lim) {
+  // b1 = T^3/6 - h T must not vanish: eq. (4.1) divides by it (paper Sec. V-A).
+  const double a = T * T * T / 6.0, b = h_next * T;
+  if (std::abs(a - b) <= lim.min_relative_b1 * std::max(a, b))
+    return fail(e, sample, "T", T, "T^3/6 - h*T is (nearly) zero: the ZMP cannot be controlled");
+  return true;
+}
+
+}  // namespace
+
+ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
+  ProblemError e;
+  const int n = p.size();
+  if (n == 0) {
+    fail(e, -1, "preview.size", 0.0, "the preview needs at least one sample");
+    return e;
+  }
+  if (n > lim.max_samples) {
+    fail(e, -1, "preview.size", n, "exceeds max_samples");
+    return e;
+  }
+  const Weights& w = p.weights;
+  const char* positive_weight = "must be positive (and at most max_weight)";
+  if (!check_range(e, -1, "weights.zmp", w.zmp, 1e-300, lim.max_weight, positive_weight) ||
+      !check_range(e, -1, "weights.velocity", w.velocity, 1e-300, lim.max_weight,
+                   positive_weight) ||
+      !check_range(e, -1, "weights.jerk", w.jerk, 1e-300, lim.max_weight, positive_weight) ||
+      !check_range(e, -1, "weights.acceleration", w.acceleration, 0.0, lim.max_weight,
+                   "must be non-negative (and at most max_weight)"))
+    return e;
+
+  const InitialState& s = p.initial;
+  if (!check_range(e, -1, "initial_state.h", s.h, lim.min_h, lim.max_h,
+                   "must lie in [min_h, max_h] (h = c^z / g, in s^2)") ||
+      !check_coordinate(e, -1, "initial_state.zmp.x", s.zmp.x(), lim) ||
+      !check_coordinate(e, -1, "initial_state.zmp.y", s.zmp.y(), lim) ||
+      !check_coordinate(e, -1, "initial_state.velocity.x", s.velocity.x(), lim) ||
+      !check_coordinate(e, -1, "initial_state.velocity.y", s.velocity.y(), lim) ||
+      !check_coordinate(e, -1, "initial_state.acceleration.x", s.acceleration.x(), lim) ||
+      !check_coordinate(e, -1, "initial_state.acceleration.y", s.acceleration.y(), lim))
+    return e;
+
+  static const char* const min_names[2] = {"zmp_min.x", "zmp_min.y"};
+  static const char* const max_names[2] = {"zmp_max.x", "zmp_max.y"};
+  static const char* const ref_names[2] = {"zmp_ref.x", "zmp_ref.y"};
+  for (int i = 0; i < n; ++i) {
+    const PreviewSample& q = p.preview[static_cast<std::size_t>(i)];
+    if (!check_range(e, i, "T", q.T, lim.min_T, lim.max_T, "must lie in [min_T, max_T] seconds") ||
+        !check_range(e, i, "h", q.h, lim.min_h, lim.max_h,
+                     "must lie in [min_h, max_h] (h = c^z / g, in s^2)") ||
+        !check_controllable(e, i, q.T, q.h, lim) ||
+        !check_coordinate(e, i, "theta", q.theta, lim))
+      return e;
+    for (int a = 0; a < 2; ++a) {
+      const double lo = q.zmp_min(a), hi = q.zmp_max(a);
+      if (!check_coordinate(e, i, ref_names[a], q.zmp_ref(a), lim)) return e;
+      if (std::isnan(lo) || lo == INFINITY) {
+        fail(e, i, min_names[a], lo, "must be a number below +inf");
+        return e;
+      }
+      if (std::isnan(hi) || hi == -INFINITY) {
+        fail(e, i, max_names[a], hi, "must be a number above -inf");
+        return e;
+      }
+      if ((std::isfinite(lo) && !check_coordinate(e, i, min_names[a], lo, lim)) ||
+          (std::isfinite(hi) && !check_coordinate(e, i, max_names[a], hi, lim)))
+        return e;
+      if (!(lo < hi)) {
+        fail(e, i, min_names[a], lo, "must be below zmp_max (the rectangle is empty)");
+        return e;
+      }
+    }
+  }
+  return e;
+}
+
+void validate(const Problem& problem, const ProblemLimits& limits) {
+  const ProblemError e = check_problem(problem, limits);
+  if (!e.ok) throw std::invalid_argument(e.message);
+}
+
+}  // namespace zmpc

@@ -1,0 +1,2 @@
+target_sources(zmpc PRIVATE common.cpp schur.cpp active_set.cpp)
+# Other solvers add their sources below, one line each.

@@ -1,0 +1,42 @@
+#include "zmpc/solvers/common.hpp"
+
+#include <algorithm>
+
+namespace zmpc {
+
+const char* to_string(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::solved: return "solved";
+    case SolveStatus::iteration_limit: return "iteration_limit";
+    case SolveStatus::numerical_failure: return "numerical_failure";
+    case SolveStatus::invalid_problem: return "invalid_problem";
+    case SolveStatus::not_run: return "not_run";
+  }
+  return "unknown";
+}
+
+int ActiveSet::count() const {
+  return static_cast<int>(std::count_if(state.begin(), state.end(),
+                                        [](BoundState b) { return b != BoundState::free; }));
+}
+
+void ActiveSet::shift(int shift, int n) {
+  const std::size_t old_size = state.size(), new_size = 2 * static_cast<std::size_t>(n);
+  if (shift < 0) {  // backwards: needs a copy (never used in the control loop)
+    std::vector<BoundState> old = state;
+    state.assign(new_size, BoundState::free);
+    for (std::size_t i = 0; i < new_size; ++i) {
+      const std::ptrdiff_t from = static_cast<std::ptrdiff_t>(i) + 2 * shift;
+      if (from >= 0 && static_cast<std::size_t>(from) < old_size) state[i] = old[from];
+    }
+    return;
+  }
+  // Forward: entry i takes entry i + 2 shift, read before it is overwritten.
+  if (new_size > old_size) state.resize(new_size, BoundState::free);
+  const std::size_t offset = 2 * static_cast<std::size_t>(shift);
+  for (std::size_t i = 0; i < new_size; ++i)
+    state[i] = i + offset < old_size ? state[i + offset] : BoundState::free;
+  state.resize(new_size);
+}
+
+}  // namespace zmpc

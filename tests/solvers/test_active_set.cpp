@@ -1,0 +1,208 @@
+// The exact active-set solver on seeded random walking problems: KKT conditions recomputed
+// from the problem, agreement with an independent dense reference, the paper's approximate
+// mode, hot start, limits and bad input.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dense_reference.hpp"
+#include "random_problem.hpp"
+#include "zmpc/model/kkt.hpp"
+#include "zmpc/solvers/active_set.hpp"
+
+namespace zmpc {
+namespace {
+
+constexpr double kKktTolerance = 1e-9;
+
+struct Case {
+  int samples;
+  test::RandomProblemOptions options;
+};
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  for (int n : {1, 2, 3, 5, 10, 30, 75, 150, 300}) {
+    test::RandomProblemOptions o;
+    o.samples = n;
+    out.push_back({n, o});               // references inside, random T and h, rotated
+    o.outside = 0.3;                     // bounds that bind heavily
+    out.push_back({n, o});
+    o.push = 0.5;                        // and a strong initial velocity
+    out.push_back({n, o});
+    o.rotate = false, o.uniform_T = true, o.constant_h = true, o.outside = 0.1, o.push = 0.0;
+    out.push_back({n, o});               // the paper's setting: uniform T, constant h
+  }
+  return out;
+}
+
+TEST(ActiveSet, KktAndDenseReferenceOnRandomProblems) {
+  std::uint64_t seed = 1;
+  int binding = 0;
+  for (const Case& c : cases()) {
+    for (int rep = 0; rep < 3; ++rep, ++seed) {
+      const Problem p = test::random_problem(seed, c.options);
+      ActiveSetSolver solver(c.samples);
+      ASSERT_EQ(solver.solve(p), SolveStatus::solved) << "seed " << seed << " n " << c.samples << ": " << solver.info().message;
+      const Solution& s = solver.solution();
+      const KktResiduals r = compute_kkt_residuals(p, s);
+      EXPECT_LT(r.max_relative(), kKktTolerance) << "seed " << seed << " n " << c.samples
+          << " stat " << r.stationarity_relative << " dyn " << r.dynamics_relative
+          << " bound " << r.bound_violation << " compl " << r.complementarity;
+      EXPECT_NEAR(solver.info().objective, objective(p, s), 1e-12 * std::abs(objective(p, s)));
+      binding += solver.info().active_set_size > 0;
+
+      if (c.samples > 150) continue;  // the dense LU grows as N^3
+      const test::DenseReference ref = test::solve_with_fixed_bounds(p, solver.active_set());
+      EXPECT_GE(ref.min_signed_multiplier, -1e-7 * std::max(1.0, p.weights.zmp)) << "seed " << seed;
+      EXPECT_LT(ref.max_free_violation, 1e-9) << "seed " << seed;
+      EXPECT_NEAR(ref.objective, solver.info().objective,
+                  1e-9 * std::max(1.0, std::abs(ref.objective)))
+          << "seed " << seed << " n " << c.samples;
+      EXPECT_LT((ref.solution.jerk - s.jerk).lpNorm<Eigen::Infinity>(),
+                1e-6 * std::max(1.0, s.jerk.lpNorm<Eigen::Infinity>()))
+          << "seed " << seed;
+    }
+  }
+  EXPECT_GT(binding, 50);  // the sweep must exercise active bounds, not only free problems
+}
+
+TEST(ActiveSet, ZeroAccelerationWeightUsesRegularisation) {
+  test::RandomProblemOptions o;
+  o.samples = 60;
+  o.acceleration_weight = 0.0;
+  o.outside = 0.2;
+  for (std::uint64_t seed = 100; seed < 110; ++seed) {
+    const Problem p = test::random_problem(seed, o);
+    ActiveSetSolver solver(o.samples);
+    ASSERT_EQ(solver.solve(p), SolveStatus::solved) << seed << ": " << solver.info().message;
+    const Solution& s = solver.solution();
+    const KktResiduals r = compute_kkt_residuals(p, s);
+    // The solver minimises f + (eps/2)|cddot|^2: its stationarity differs from that of f by
+    // eps * cddot exactly, so the residual of f is bounded by that plus the usual tolerance.
+    const Weights& w = p.weights;
+    const double eps = solver.settings().regularization * std::min({w.zmp, w.velocity, w.jerk});
+    const double allowed = eps * s.state({2, 5}, Eigen::all).lpNorm<Eigen::Infinity>() +
+                           kKktTolerance * 10.0;
+    EXPECT_LT(r.stationarity, allowed) << seed;
+    EXPECT_LT(r.dynamics_relative, kKktTolerance);
+    EXPECT_LT(r.bound_violation, kKktTolerance);
+    EXPECT_LT(r.complementarity_relative, kKktTolerance);
+  }
+}
+
+TEST(ActiveSet, ApproximateModeIsFeasibleAndNeverBetterThanExact) {
+  test::RandomProblemOptions o;
+  o.samples = 75;
+  o.outside = 0.3;
+  int differs = 0;
+  for (std::uint64_t seed = 200; seed < 230; ++seed) {
+    const Problem p = test::random_problem(seed, o);
+    ActiveSetSolver exact(o.samples), approx(o.samples, ActiveSetSettings::paper_approximate());
+    ASSERT_EQ(exact.solve(p), SolveStatus::solved) << seed << ": " << exact.info().message;
+    ASSERT_EQ(approx.solve(p), SolveStatus::solved);
+    EXPECT_EQ(approx.info().removed, 0);  // Algorithm 1 never removes a constraint
+    const KktResiduals r = compute_kkt_residuals(p, approx.solution());
+    EXPECT_LT(r.bound_violation, kKktTolerance);
+    EXPECT_LT(r.dynamics_relative, kKktTolerance);
+    const double fe = exact.info().objective, fa = approx.info().objective;
+    EXPECT_GE(fa, fe - 1e-9 * std::abs(fe)) << seed;
+    differs += fa > fe + 1e-9 * std::abs(fe);
+  }
+  // The exact mode must matter somewhere, else this sweep does not test removal.
+  EXPECT_GT(differs, 0);
+}
+
+// A sequence of control steps of a regular walk: each window is the previous one moved by
+// one sample, started from the state reached after one sample.
+TEST(ActiveSet, HotStartGivesTheColdOptimumWithFewerIterations) {
+  const int n = 75, steps = 60;
+  ActiveSetSolver hot(n), cold(n);
+  Problem p = test::straight_walk(n, 8, 0.1, 0.1, 0.1, 0);
+  ASSERT_EQ(hot.solve(p), SolveStatus::solved);
+  int hot_iterations = 0, cold_iterations = 0;
+  for (int t = 1; t <= steps; ++t) {
+    Problem next = test::straight_walk(n, 8, 0.1, 0.1, 0.1, t);
+    const Solution& prev = hot.solution();
+    next.initial.zmp = prev.zmp(1);
+    next.initial.velocity = prev.velocity(1);
+    next.initial.acceleration = prev.acceleration(1);
+    ActiveSet guess = hot.active_set();
+    guess.shift(1, n);
+    Solution prev_shifted = prev;
+    prev_shifted.state.leftCols(n - 1) = prev.state.rightCols(n - 1);
+    ASSERT_EQ(hot.solve(next, guess, &prev_shifted), SolveStatus::solved) << t;
+    ASSERT_EQ(cold.solve(next), SolveStatus::solved) << t;
+    EXPECT_NEAR(hot.info().objective, cold.info().objective,
+                1e-9 * std::abs(cold.info().objective)) << t;
+    EXPECT_LT(compute_kkt_residuals(next, hot.solution()).max_relative(), kKktTolerance);
+    hot_iterations += hot.info().iterations;
+    cold_iterations += cold.info().iterations;
+  }
+  EXPECT_LT(hot_iterations, cold_iterations / 2);
+}
+
+TEST(ActiveSet, WrongHotStartIsCorrectedByRemovals) {
+  test::RandomProblemOptions o;
+  o.samples = 50;
+  o.outside = 0.2;
+  for (std::uint64_t seed = 300; seed < 320; ++seed) {
+    const Problem p = test::random_problem(seed, o);
+    ActiveSetSolver cold(o.samples), hot(o.samples);
+    ASSERT_EQ(cold.solve(p), SolveStatus::solved) << seed << ": " << cold.info().message;
+    ActiveSet guess;
+    guess.reset(o.samples);
+    for (int k = 1; k <= o.samples; ++k)  // every bound fixed, alternating sides
+      for (int a = 0; a < 2; ++a) guess.at(k, a) = (k + a) % 2 ? BoundState::lower : BoundState::upper;
+    ASSERT_EQ(hot.solve(p, guess), SolveStatus::solved);
+    EXPECT_GT(hot.info().removed, 0);
+    EXPECT_NEAR(hot.info().objective, cold.info().objective, 1e-9 * std::abs(cold.info().objective));
+    EXPECT_LT(compute_kkt_residuals(p, hot.solution()).max_relative(), kKktTolerance);
+  }
+}
+
+TEST(ActiveSet, IterationLimitReturnsAFeasiblePoint) {
+  test::RandomProblemOptions o;
+  o.samples = 75;
+  o.outside = 0.5;
+  const Problem p = test::random_problem(400, o);
+  ActiveSetSettings settings;
+  settings.max_iterations = 3;
+  ActiveSetSolver solver(o.samples, settings);
+  ASSERT_EQ(solver.solve(p), SolveStatus::iteration_limit);
+  const KktResiduals r = compute_kkt_residuals(p, solver.solution());
+  EXPECT_LT(r.bound_violation, kKktTolerance);
+  EXPECT_LT(r.dynamics_relative, kKktTolerance);
+  EXPECT_EQ(solver.info().iterations, 3);
+}
+
+TEST(ActiveSet, BadInputIsAStatusWithAMessage) {
+  ActiveSetSolver solver(10);
+  Problem p = test::random_problem(1, {});
+  EXPECT_EQ(solver.solve(p), SolveStatus::invalid_problem);  // 75 samples > capacity 10
+  EXPECT_NE(std::string(solver.info().message).find("preview.size"), std::string::npos);
+  p.preview.resize(5);
+  p.preview[3].T = std::nan("");
+  EXPECT_EQ(solver.solve(p), SolveStatus::invalid_problem);
+  EXPECT_NE(std::string(solver.info().message).find("preview[3].T"), std::string::npos);
+  EXPECT_THROW(ActiveSetSolver(0), std::invalid_argument);
+  ActiveSetSettings bad;
+  bad.max_iterations = 0;
+  EXPECT_THROW(ActiveSetSolver(5, bad), std::invalid_argument);
+}
+
+TEST(ActiveSet, DeterministicResults) {
+  test::RandomProblemOptions o;
+  o.samples = 100;
+  o.outside = 0.3;
+  const Problem p = test::random_problem(500, o);
+  ActiveSetSolver a(o.samples), b(o.samples);
+  ASSERT_EQ(a.solve(p), SolveStatus::solved);
+  ASSERT_EQ(b.solve(p), SolveStatus::solved);
+  ASSERT_EQ(a.solve(p), SolveStatus::solved);  // the same object again
+  EXPECT_EQ(a.solution().jerk, b.solution().jerk);
+  EXPECT_EQ(a.solution().state, b.solution().state);
+}
+
+}  // namespace
+}  // namespace zmpc

@@ -1,0 +1,147 @@
+// The block-tridiagonal Schur complement and its factorisation, block by block against dense
+// Eigen: S against E D E^T assembled from the dynamics, L against Eigen's LLT, and the
+// partial refactorisation after one sample's weights change (the update / downdate).
+#include <random>
+
+#include <Eigen/Cholesky>
+#include <gtest/gtest.h>
+
+#include "zmpc/solvers/schur.hpp"
+
+namespace zmpc {
+namespace {
+
+Matrix6 rotation6(double c, double s) {
+  Matrix6 r = Matrix6::Identity();
+  r(0, 0) = c, r(0, 3) = -s, r(3, 0) = s, r(3, 3) = c;
+  return r;
+}
+
+// E of eq. (3.5) with columns [cbar_1 .. cbar_N, u_0 .. u_{N-1}], and D on the same columns.
+void dense_e_d(const BlockTridiagonalSchur& s, Eigen::MatrixXd& e, Eigen::VectorXd& d) {
+  const int n = s.size();
+  e = Eigen::MatrixXd::Zero(6 * n, 8 * n);
+  d = Eigen::VectorXd::Zero(8 * n);
+  for (int i = 0; i < n; ++i) {
+    const SchurStage& st = s.stage(i);
+    e.block<6, 6>(6 * i, 6 * i) = -rotation6(st.cos_theta, st.sin_theta);
+    if (i > 0) {
+      const SchurStage& prev = s.stage(i - 1);
+      e.block<6, 6>(6 * i, 6 * (i - 1)) =
+          st.dynamics.A6() * rotation6(prev.cos_theta, prev.sin_theta);
+    }
+    e.block<6, 2>(6 * i, 6 * n + 2 * i) = st.dynamics.B6();
+    d.segment<6>(6 * i) = st.d_state;
+    d.segment<2>(6 * n + 2 * i) = st.d_jerk;
+  }
+}
+
+void randomise(BlockTridiagonalSchur& s, int n, std::mt19937_64& rng, double fixed_probability) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  s.reserve(n);
+  s.set_size(n);
+  double h = 0.05 + 0.05 * u(rng);
+  for (int i = 0; i < n; ++i) {
+    const double h_next = 0.02 + 0.08 * u(rng), T = 0.005 + 0.1 * u(rng);
+    SchurStage& st = s.stage(i);
+    st.dynamics = SampleDynamics::make(T, h, h_next);
+    h = h_next;
+    const double theta = 6.3 * u(rng);
+    st.cos_theta = std::cos(theta), st.sin_theta = std::sin(theta);
+    const double wz = 1.0 / (100 + 5000 * u(rng)), wv = 1.0 / (10 + 300 * u(rng));
+    const double wa = 1.0 / (0.01 + u(rng));
+    st.d_state << wz, wv, wa, wz, wv, wa;
+    if (u(rng) < fixed_probability) st.d_state(0) = 0.0;
+    if (u(rng) < fixed_probability) st.d_state(3) = 0.0;
+    // Interior-point-like weights: the two ZMP entries differ.
+    if (u(rng) < 0.3) st.d_state(3) *= 0.1 + u(rng);
+    st.d_jerk.setConstant(1.0 / (0.2 + 5 * u(rng)));
+  }
+}
+
+double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).norm() / std::max(1e-300, b.norm());
+}
+
+class SchurSweep : public ::testing::TestWithParam<int> {};
+
+TEST_P(SchurSweep, BlocksMatchDenseSchurComplement) {
+  const int n = GetParam();
+  std::mt19937_64 rng(1000 + n);
+  BlockTridiagonalSchur s;
+  randomise(s, n, rng, 0.4);
+  Eigen::MatrixXd e;
+  Eigen::VectorXd d;
+  dense_e_d(s, e, d);
+  const Eigen::MatrixXd dense = e * d.asDiagonal() * e.transpose();
+  EXPECT_LT(relative_error(s.dense_matrix(), dense), 1e-13);
+}
+
+TEST_P(SchurSweep, FactorMatchesEigenLlt) {
+  const int n = GetParam();
+  std::mt19937_64 rng(2000 + n);
+  BlockTridiagonalSchur s;
+  randomise(s, n, rng, 0.4);
+  ASSERT_TRUE(s.factor());
+  const Eigen::MatrixXd dense = s.dense_matrix();
+  const Eigen::LLT<Eigen::MatrixXd> llt(dense);
+  ASSERT_EQ(llt.info(), Eigen::Success);
+  const Eigen::MatrixXd l_ref = llt.matrixL();
+  EXPECT_LT(relative_error(s.dense_factor(), l_ref), 1e-9);
+  const Eigen::MatrixXd l = s.dense_factor();
+  EXPECT_LT(relative_error(l * l.transpose(), dense), 1e-13);
+
+  // Solve against a random right-hand side: the residual of S x = b.
+  Matrix6X b = Matrix6X::Random(6, n);
+  Matrix6X x = b;
+  s.solve(x);
+  const Eigen::Map<const Eigen::VectorXd> xv(x.data(), 6 * n), bv(b.data(), 6 * n);
+  EXPECT_LT((dense * xv - bv).norm() / bv.norm(), 1e-9);
+}
+
+// Adding a bound (fixing a ZMP component: a rank-one downdate of S) and removing one
+// (a rank-one update) change stage j only; refactoring from block j must equal a fresh
+// dense factorisation of the new S.
+TEST_P(SchurSweep, PartialRefactorAfterUpdateAndDowndate) {
+  const int n = GetParam();
+  std::mt19937_64 rng(3000 + n);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  BlockTridiagonalSchur s;
+  randomise(s, n, rng, 0.3);
+  ASSERT_TRUE(s.factor());
+  for (int change = 0; change < 6; ++change) {
+    const int j = pick(rng);
+    const int c = change % 2 == 0 ? 0 : 3;
+    Vector6& d = s.stage(j).d_state;
+    d(c) = d(c) == 0.0 ? 1.0 / 2000.0 : 0.0;  // toggle: free <-> fixed
+    ASSERT_TRUE(s.factor(j));
+    const Eigen::LLT<Eigen::MatrixXd> llt(s.dense_matrix());
+    ASSERT_EQ(llt.info(), Eigen::Success);
+    const Eigen::MatrixXd l_ref = llt.matrixL();
+    EXPECT_LT(relative_error(s.dense_factor(), l_ref), 1e-9) << "change " << change << " at " << j;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(N, SchurSweep, ::testing::Values(1, 2, 3, 10, 75, 200));
+
+TEST(Schur, AllZmpFixedStaysPositiveDefinite) {
+  // Even with every ZMP fixed, the jerk columns keep E_F full row rank (eq. 5.4).
+  std::mt19937_64 rng(7);
+  BlockTridiagonalSchur s;
+  randomise(s, 50, rng, 1.0);
+  EXPECT_TRUE(s.factor());
+}
+
+TEST(Schur, ReportsIndefinite) {
+  std::mt19937_64 rng(8);
+  BlockTridiagonalSchur s;
+  randomise(s, 5, rng, 0.0);
+  s.stage(2).d_state.setZero();
+  s.stage(3).d_jerk.setZero();  // row 3 loses its jerk and cbar_3 columns
+  s.stage(3).d_state.setZero();
+  s.stage(2).d_jerk.setZero();
+  EXPECT_FALSE(s.factor());
+}
+
+}  // namespace
+}  // namespace zmpc

@@ -1,2 +1,3 @@
 target_sources(zmpc PRIVATE common.cpp schur.cpp active_set.cpp)
 # Other solvers add their sources below, one line each.
+target_sources(zmpc PRIVATE dense.cpp goldfarb_idnani.cpp)

@@ -1,0 +1,90 @@
+#pragma once
+// The dense ("standard", condensed) formulation of the walking QP and a dense
+// Goldfarb-Idnani dual active-set solver: the baseline of the paper (Sec. II and VI), and an
+// independent reference for the sparse solvers. docs/dense.md.
+//
+// The states are eliminated through the dynamics; the 2N jerks are the variables, ordered
+// axis by axis, u = (u^x_0 .. u^x_{N-1}, u^y_0 .. u^y_{N-1}) (eq. D.1). The QP is
+//   min 1/2 u^T H u + g^T u + constant   s.t.  lower <= C u <= upper          (eq. D.10)
+// with H dense 2N x 2N (eq. D.5-D.6) and row 2(k-1)+a of C the component a of
+// R(theta_k)^T z_k (eq. D.9). Forming is O(N^2); the solve is O(N^3) (Cholesky of H and
+// J = L^-T once, O(N^2) per active-set change).
+
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "zmpc/model/problem.hpp"
+#include "zmpc/model/solution.hpp"
+#include "zmpc/solvers/common.hpp"
+
+namespace zmpc {
+
+struct DenseSettings {
+  int max_iterations = 10000;  ///< bound on Goldfarb-Idnani steps (each adds or drops one)
+  /// A bound counts as violated when C u leaves it by more than this * max(1, |bound|).
+  double feasibility_tolerance = 1e-12;
+  /// Relative size below which a new constraint normal counts as linearly dependent on
+  /// the active ones (eq. D.12); never happens on walking QPs, whose C is invertible.
+  double dependence_tolerance = 1e-12;
+  /// Steps of iterative refinement of the final KKT point for its active set (eq. D.19),
+  /// with the residuals recomputed by the state recursion (eq. D.17) instead of from H and
+  /// C; O(N^2) each. 0 returns the plain Goldfarb-Idnani result.
+  int refinement_steps = 2;
+
+  /// Throws std::invalid_argument naming the field and its value.
+  void validate() const;
+};
+
+/// Per-phase wall times of the last solve() (SolveInfo::solve_time_us is their sum, the
+/// whole call). w_acceleration = 0 needs no regularisation here: the jerk term makes H
+/// positive definite.
+struct DenseInfo {
+  double form_time_us = 0.0;     ///< condensing: H, g, constant, C and bounds (eq. D.4-D.9)
+  double qp_time_us = 0.0;       ///< Goldfarb-Idnani, the Cholesky of H included (Sec. 3)
+  double recover_time_us = 0.0;  ///< states, multipliers (D.16-17), refinement (D.19), objective
+};
+
+class DenseSolver {
+ public:
+  using ConstMatrixMap = Eigen::Map<const Eigen::MatrixXd>;
+  using ConstVectorMap = Eigen::Map<const Eigen::VectorXd>;
+
+  /// All memory for problems of up to max_samples samples is allocated here (about
+  /// 4 (2 max_samples)^2 doubles). Throws std::invalid_argument for max_samples < 1 or bad
+  /// settings.
+  explicit DenseSolver(int max_samples, DenseSettings settings = {});
+  ~DenseSolver();
+  DenseSolver(DenseSolver&&) noexcept;
+  DenseSolver& operator=(DenseSolver&&) noexcept;
+
+  /// Forms the condensed QP and solves it. Allocates nothing, except that the Solution is
+  /// resized when N differs from the previous solve's.
+  SolveStatus solve(const Problem& problem);
+  /// Forms the condensed QP only (for tests and timing); returns solved or invalid_problem.
+  SolveStatus form(const Problem& problem);
+
+  /// All fields filled: jerk, state (recomputed by the dynamics from u), bound multipliers
+  /// (eq. D.16) and dynamics multipliers (eq. D.17).
+  const Solution& solution() const;
+  /// The rows active at the returned point.
+  const ActiveSet& active_set() const;
+  const SolveInfo& info() const;
+  const DenseInfo& dense_info() const;
+  const DenseSettings& settings() const;
+  int capacity() const;
+
+  /// The condensed QP of the last form() or solve() (sizes 2N), eq. (D.10).
+  ConstMatrixMap hessian() const;
+  ConstVectorMap gradient() const;
+  double constant() const;
+  ConstMatrixMap constraint_matrix() const;
+  ConstVectorMap constraint_lower() const;
+  ConstVectorMap constraint_upper() const;
+
+ private:
+  struct Workspace;
+  std::unique_ptr<Workspace> work_;
+};
+
+}  // namespace zmpc

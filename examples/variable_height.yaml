@@ -1,0 +1,33 @@
+# A walk that lowers the CoM from 0.80 m to 0.70 m while walking and raises it again
+# (paper Sec. IV-B): every preview sample takes h_k = c^z(t_k)/g from the profile, at no
+# extra cost in the sparse formulation. The smooth profile keeps the vertical acceleration
+# (ignored by the LIPM) below 0.12 m/s^2.
+name: variable height
+robot:
+  com_height: 0.8          # nominal; the profile below overrides it
+  mass: 40
+  foot: {length: 0.2, width: 0.1}
+  safety_margin: 0.01
+footsteps:
+  steps: 12
+  step_length: 0.2
+  step_width: 0.2
+timing:
+  single_support: 0.7
+  double_support: 0.1
+  initial_double_support: 1.0
+  final_double_support: 3.0
+control_period: 0.02
+preview:
+  samples: 75
+  period: 0.02
+height:
+  interpolation: smooth    # z0 + (z1 - z0)(3s^2 - 2s^3) between knots
+  knots:
+    - {t: 0.0, z: 0.80}
+    - {t: 2.5, z: 0.80}
+    - {t: 5.5, z: 0.70}
+    - {t: 7.5, z: 0.70}
+    - {t: 10.5, z: 0.80}
+weights: {zmp: 2000, velocity: 150, acceleration: 0.02, jerk: 1}
+solver: {name: as, mode: exact}

@@ -1,0 +1,86 @@
+#pragma once
+// The preview window builder: for the control step at time `now`, the N samples of one
+// zmpc::Problem (docs/walking.md, Sec. 5).
+//
+// Sample k (k = 1..N) ends at time t_k; T_k = t_k - t_{k-1} with t_0 = now. At t_k it takes
+// h_k = c^z(t_k) / g (Sec. IV-B), and the support rectangle in force at t_k: its angle
+// theta_k, its centre as the reference ZMP and zmp_min/max = R(theta_k)^T centre -/+ half.
+// The sample times (Sec. IV-A):
+//   uniform: t_k = now + k T; with first_sample = control, t_1 = now + dt (the control
+//            period) and t_k = t_1 + (k - 1) T, the paper's {2, 20, 20, ...} ms example;
+//   aligned: every support phase is cut into ceil(D / T) samples whose lengths are whole
+//            control periods and differ by at most one, so that every support switch is a
+//            sample boundary; after the plan, samples of length T. The window holds the
+//            next N of these boundaries after now (first_sample = regular), or now + dt and
+//            then the next N - 1 boundaries after it (first_sample = control).
+// With first_sample = control, the ZMP at every control step is a constrained sample.
+
+#include <vector>
+
+#include "zmpc/model/problem.hpp"
+#include "zmpc/walking/height.hpp"
+#include "zmpc/walking/plan.hpp"
+#include "zmpc/walking/time.hpp"
+
+namespace zmpc::walking {
+
+enum class Sampling { uniform, aligned };
+enum class FirstSample { regular, control };
+const char* to_string(Sampling sampling);
+const char* to_string(FirstSample first);
+
+struct PreviewSettings {
+  int samples = 75;           ///< N
+  Tick period = 20000;        ///< T: the regular sample length, a multiple of dt
+  Sampling sampling = Sampling::uniform;
+  FirstSample first_sample = FirstSample::regular;
+};
+
+/// The CoM state, per axis (c, cdot, cddot), with c^z given separately by the profile.
+struct CoMState {
+  Vector3 x = Vector3::Zero();
+  Vector3 y = Vector3::Zero();
+  Vector2 position() const { return {x(0), y(0)}; }
+  Vector2 velocity() const { return {x(1), y(1)}; }
+  Vector2 acceleration() const { return {x(2), y(2)}; }
+};
+
+class PreviewBuilder {
+ public:
+  PreviewBuilder() = default;
+  /// Throws std::invalid_argument when N < 1, dt <= 0, or T is not a positive multiple of
+  /// dt.
+  PreviewBuilder(const PreviewSettings& settings, Tick control_period);
+
+  /// Fills problem.initial (from the CoM state, at h_0 = c^z(now) / g) and problem.preview
+  /// (resized to N: no allocation once it has that size); problem.weights is left alone.
+  void build(const WalkPlan& plan, const HeightProfile& height, Tick now,
+             const CoMState& state, Problem& problem);
+  /// The sample end times t_1..t_N alone.
+  void sample_times(const WalkPlan& plan, Tick now, std::vector<Tick>& times) const;
+
+  /// Of the last build: t_k (index k - 1) and the phase in force at t_k.
+  const std::vector<Tick>& times() const { return times_; }
+  const std::vector<int>& phases() const { return phases_; }
+  const PreviewSettings& settings() const { return settings_; }
+  Tick control_period() const { return control_period_; }
+
+ private:
+  PreviewSettings settings_;
+  Tick control_period_ = 20000;
+  std::vector<Tick> times_;
+  std::vector<int> phases_;
+};
+
+/// The first `count` aligned-grid boundaries strictly after `after` (a multiple of dt).
+void aligned_boundaries(const WalkPlan& plan, Tick period, Tick control_period, Tick after,
+                        int count, Tick* out);
+
+/// The hot-start shift from the window with sample times `old_times` to the one with
+/// `new_times`: the s in [0, max_shift] that minimises sum_k |old_{k+s} - new_k| (old index
+/// clamped to the last sample), i.e. the shift under which the old samples best match the
+/// new ones in time (docs/walking.md, Sec. 6.2). Ties go to the smaller shift.
+int best_shift(const std::vector<Tick>& old_times, const std::vector<Tick>& new_times,
+               int max_shift);
+
+}  // namespace zmpc::walking

@@ -1,0 +1,201 @@
+// The preview window builder: sample times, heights, rectangles, and the hot-start shift.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "zmpc/model/problem.hpp"
+#include "zmpc/walking/preview.hpp"
+
+namespace zmpc::walking {
+namespace {
+
+WalkPlan make_plan(Tick ss, Tick ds, double turn = 0.25) {
+  FootstepGenerator g;
+  g.steps = 6;
+  g.turn = turn;
+  g.step_length = 0.2;
+  Timing t;
+  t.single_support = ss;
+  t.double_support = ds;
+  t.initial_double_support = 1000000;
+  t.final_double_support = 1500000;
+  return WalkPlan(generate_footsteps(g), t, FootGeometry{});
+}
+
+HeightProfile dipping_profile() {
+  return HeightProfile({{0, 0.8}, {2000000, 0.8}, {4000000, 0.7}, {6000000, 0.75}},
+                       HeightProfile::Interpolation::smooth);
+}
+
+struct Case {
+  Sampling sampling;
+  FirstSample first;
+  Tick dt, period;
+  int samples;
+};
+
+const Case kCases[] = {
+    {Sampling::uniform, FirstSample::regular, 20000, 20000, 75},
+    {Sampling::uniform, FirstSample::regular, 5000, 20000, 75},
+    {Sampling::uniform, FirstSample::control, 5000, 20000, 76},
+    {Sampling::aligned, FirstSample::regular, 5000, 20000, 75},
+    {Sampling::aligned, FirstSample::regular, 10000, 100000, 20},
+    {Sampling::aligned, FirstSample::control, 10000, 100000, 20},
+};
+
+/// Checks every sample of the window built at `now` against the plan and the profile.
+void check_window(const WalkPlan& plan, const HeightProfile& height, const Case& c, Tick now) {
+  PreviewBuilder builder({c.samples, c.period, c.sampling, c.first}, c.dt);
+  CoMState state;
+  state.x = Vector3(0.1, 0.2, 0.3);
+  state.y = Vector3(-0.05, 0.1, -0.2);
+  Problem p;
+  builder.build(plan, height, now, state, p);
+  ASSERT_EQ(p.size(), c.samples);
+  const std::vector<Tick>& t = builder.times();
+
+  // The initial state in ZMP form at h_0 = c^z(now) / g.
+  EXPECT_DOUBLE_EQ(p.initial.h, height.at(now) / kGravity);
+  EXPECT_DOUBLE_EQ(p.initial.zmp.x(), 0.1 - p.initial.h * 0.3);
+  EXPECT_DOUBLE_EQ(p.initial.velocity.y(), 0.1);
+
+  double sum_T = 0.0;
+  Tick previous = now;
+  for (int k = 0; k < c.samples; ++k) {
+    const PreviewSample& s = p.preview[k];
+    SCOPED_TRACE(::testing::Message() << "now " << now << " sample " << k + 1);
+    // T_k: the time from the previous sample, whole control periods, at most T.
+    ASSERT_GT(t[k], previous);
+    EXPECT_DOUBLE_EQ(s.T, to_seconds(t[k] - previous));
+    EXPECT_EQ((t[k] - previous) % c.dt, 0);
+    EXPECT_LE(t[k] - previous, c.period);
+    if (c.sampling == Sampling::uniform) {
+      EXPECT_EQ(t[k] - previous,
+                k == 0 && c.first == FirstSample::control ? c.dt : c.period);
+    }
+    if (k == 0 && c.first == FirstSample::control) {
+      EXPECT_EQ(t[0], now + c.dt);
+    }
+    sum_T += s.T;
+    // h_k follows the profile at t_k.
+    EXPECT_DOUBLE_EQ(s.h, height.at(t[k]) / kGravity);
+    // The rectangle in force at t_k, its centre as the reference, inside the bounds.
+    const Rectangle r = plan.support(t[k]);
+    EXPECT_DOUBLE_EQ(s.theta, r.theta);
+    EXPECT_EQ(s.zmp_ref, r.centre);
+    const Eigen::Rotation2Dd rot(s.theta);
+    const Vector2 ref_local = rot.inverse() * s.zmp_ref;
+    EXPECT_TRUE((s.zmp_min.array() < ref_local.array()).all());
+    EXPECT_TRUE((ref_local.array() < s.zmp_max.array()).all());
+    EXPECT_NEAR((s.zmp_max - s.zmp_min).x(), 2.0 * r.half_size.x(), 1e-12);
+    // Aligned: no sample straddles a support switch.
+    if (c.sampling == Sampling::aligned) {
+      for (const Phase& ph : plan.phases()) {
+        EXPECT_FALSE(previous < ph.start && ph.start < t[k]) << "switch at " << ph.start;
+      }
+    }
+    previous = t[k];
+  }
+  // The T_k add up to the preview's duration.
+  EXPECT_NEAR(sum_T, to_seconds(t.back() - now), 1e-12);
+  // Aligned: every support switch inside the window is a sample time.
+  if (c.sampling == Sampling::aligned) {
+    for (const Phase& ph : plan.phases()) {
+      if (ph.start <= now || ph.start > t.back()) continue;
+      EXPECT_TRUE(std::binary_search(t.begin(), t.end(), ph.start)) << "switch " << ph.start;
+    }
+  }
+  EXPECT_TRUE(check_problem(p).ok) << check_problem(p).message;
+}
+
+TEST(PreviewBuilder, WindowsMatchThePlanAndTheProfile) {
+  const WalkPlan plan = make_plan(750000, 150000);
+  const HeightProfile height = dipping_profile();
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(::testing::Message() << to_string(c.sampling) << "/" << to_string(c.first)
+                                      << " dt " << c.dt << " T " << c.period);
+    for (Tick now = 0; now <= plan.end() + 1000000; now += 7 * c.dt)
+      check_window(plan, height, c, now);
+  }
+}
+
+TEST(PreviewBuilder, AlignedCutsPhasesIntoNearlyEqualSamples) {
+  // 0.75 s single supports with T = 100 ms and dt = 10 ms: 8 samples, 3 of 100 ms then 5 of
+  // 90 ms; 0.15 s double supports: 2 samples of 80 and 70 ms.
+  const WalkPlan plan = make_plan(750000, 150000);
+  const Phase& ss = plan.phases()[2];
+  ASSERT_EQ(ss.kind, PhaseKind::single_support);
+  std::vector<Tick> t(12);
+  aligned_boundaries(plan, 100000, 10000, ss.start, 12, t.data());
+  const Tick expected[] = {100000, 100000, 100000, 90000, 90000, 90000, 90000, 90000,
+                           80000,  70000};
+  Tick previous = ss.start;
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(t[k] - previous, expected[k]) << k;
+    previous = t[k];
+  }
+  EXPECT_EQ(t[7], ss.end);
+  EXPECT_EQ(t[9], plan.phases()[4].start);
+  // Mid-phase, the window starts at the next boundary.
+  aligned_boundaries(plan, 100000, 10000, ss.start + 150000, 1, t.data());
+  EXPECT_EQ(t[0], ss.start + 200000);
+  // After the plan: multiples of T from its end.
+  aligned_boundaries(plan, 100000, 10000, plan.end() + 250000, 2, t.data());
+  EXPECT_EQ(t[0], plan.end() + 300000);
+  EXPECT_EQ(t[1], plan.end() + 400000);
+}
+
+TEST(PreviewBuilder, AfterThePlanThePreviewKeepsTheFinalSupport) {
+  const WalkPlan plan = make_plan(700000, 100000);
+  PreviewBuilder builder({75, 20000, Sampling::uniform, FirstSample::regular}, 20000);
+  Problem p;
+  builder.build(plan, HeightProfile(0.8), plan.end() - 200000, CoMState{}, p);
+  const Rectangle final_rect = plan.support(plan.end());
+  for (int k = 10; k < 75; ++k) {
+    EXPECT_EQ(p.preview[k].zmp_ref, final_rect.centre) << k;
+    EXPECT_DOUBLE_EQ(p.preview[k].theta, final_rect.theta) << k;
+  }
+}
+
+TEST(PreviewBuilder, RejectsBadSettings) {
+  EXPECT_THROW(PreviewBuilder({0, 20000, Sampling::uniform, FirstSample::regular}, 20000),
+               std::invalid_argument);
+  EXPECT_THROW(PreviewBuilder({75, 25000, Sampling::uniform, FirstSample::regular}, 20000),
+               std::invalid_argument);
+  EXPECT_THROW(PreviewBuilder({75, 20000, Sampling::uniform, FirstSample::regular}, 0),
+               std::invalid_argument);
+}
+
+TEST(BestShift, MatchesSampleTimes) {
+  const WalkPlan plan = make_plan(700000, 100000);
+  auto times = [&](const Case& c, Tick now) {
+    PreviewBuilder b({c.samples, c.period, c.sampling, c.first}, c.dt);
+    std::vector<Tick> t;
+    b.sample_times(plan, now, t);
+    return t;
+  };
+  // dt = T: one sample has elapsed.
+  const Case same{Sampling::uniform, FirstSample::regular, 20000, 20000, 75};
+  EXPECT_EQ(best_shift(times(same, 100000), times(same, 120000), 2), 1);
+  // Sliding 20 ms samples, 5 ms control: the old samples sit 5 ms from the new: no shift.
+  const Case slide{Sampling::uniform, FirstSample::regular, 5000, 20000, 75};
+  EXPECT_EQ(best_shift(times(slide, 100000), times(slide, 105000), 2), 0);
+  // ... but 15 ms of a 20 ms sample is closer to one sample than to none.
+  EXPECT_EQ(best_shift(times(slide, 100000), times(slide, 115000), 2), 1);
+  // A fixed grid: 1 when a grid point has passed, else 0 (the same grid points).
+  const Case grid{Sampling::aligned, FirstSample::regular, 5000, 20000, 75};
+  EXPECT_EQ(best_shift(times(grid, 100000), times(grid, 105000), 2), 0);
+  EXPECT_EQ(best_shift(times(grid, 115000), times(grid, 120000), 2), 1);
+  const std::vector<Tick> a = times(grid, 105000), b = times(grid, 110000);
+  EXPECT_EQ(a, b);  // same window, the first sample shortened
+  // Never beyond max_shift.
+  EXPECT_EQ(best_shift(times(same, 100000), times(same, 200000), 2), 2);
+}
+
+}  // namespace
+}  // namespace zmpc::walking

@@ -1,0 +1,258 @@
+// Scenario parsing and validation: every error names the file, line, YAML path and value.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "zmpc/walking/scenario.hpp"
+
+namespace zmpc::walking {
+namespace {
+
+const char* const kBase = R"(name: base
+robot:
+  com_height: 0.8
+  mass: 40
+  foot: {length: 0.2, width: 0.1}
+  safety_margin: 0.01
+footsteps:
+  steps: 4
+  step_length: 0.2
+  step_width: 0.2
+timing:
+  single_support: 0.7
+  double_support: 0.1
+  initial_double_support: 1.0
+  final_double_support: 2.0
+control_period: 0.02
+preview:
+  samples: 75
+  period: 0.02
+)";
+
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string s = kBase;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+/// The message of the error parsing `text`, or "" when it parses.
+std::string error_of(const std::string& text) {
+  try {
+    parse_scenario(text, "walk.yaml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, BaseParsesWithDefaults) {
+  const Scenario s = parse_scenario(kBase, "walk.yaml");
+  EXPECT_EQ(s.name, "base");
+  EXPECT_EQ(s.source, "walk.yaml");
+  EXPECT_DOUBLE_EQ(s.robot.com_height, 0.8);
+  EXPECT_DOUBLE_EQ(s.robot.foot.constraint_half_size().x(), 0.09);
+  EXPECT_EQ(s.timing.single_support, 700000);
+  EXPECT_EQ(s.timing.initial_double_support, 1000000);
+  EXPECT_EQ(s.control_period, 20000);
+  EXPECT_EQ(s.preview.samples, 75);
+  EXPECT_EQ(s.preview.sampling, Sampling::uniform);
+  EXPECT_EQ(s.preview.first_sample, FirstSample::regular);
+  EXPECT_EQ(s.footsteps.size(), 6u);  // 2 initial feet + 4 steps
+  EXPECT_DOUBLE_EQ(s.height.at(123456), 0.8);
+  EXPECT_EQ(s.solver.label(), "as");
+  EXPECT_TRUE(s.solver.hot_start);
+  EXPECT_DOUBLE_EQ(s.weights.zmp, Weights{}.zmp);
+  EXPECT_TRUE(s.disturbances.empty());
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(Scenario, ErrorNamesFileLinePathAndValue) {
+  EXPECT_EQ(error_of(replaced("single_support: 0.7", "single_support: -0.1")),
+            "walk.yaml:12: timing.single_support = -0.1: must be positive");
+  EXPECT_EQ(error_of(replaced("samples: 75", "samples: 0")),
+            "walk.yaml:18: preview.samples = 0: must be in [1, 10000]");
+  EXPECT_EQ(error_of(replaced("com_height: 0.8", "com_height: abc")),
+            "walk.yaml:3: robot.com_height = abc: must be a number");
+}
+
+TEST(Scenario, RejectsUnknownAndDuplicateKeys) {
+  const std::string unknown = error_of(replaced("com_height: 0.8", "com_hieght: 0.8"));
+  EXPECT_NE(unknown.find("walk.yaml:3: robot.com_hieght: unknown key (expected one of: "
+                         "com_height, mass, foot, safety_margin)"),
+            std::string::npos)
+      << unknown;
+  const std::string top = error_of(std::string(kBase) + "extra: 1\n");
+  EXPECT_NE(top.find("walk.yaml:20: extra: unknown key"), std::string::npos) << top;
+  const std::string dup = error_of(replaced("  mass: 40\n", "  mass: 40\n  mass: 41\n"));
+  EXPECT_NE(dup.find("walk.yaml:5: robot.mass: duplicate key"), std::string::npos) << dup;
+}
+
+TEST(Scenario, RejectsNonFiniteAndWrongTypes) {
+  EXPECT_NE(error_of(replaced("step_length: 0.2", "step_length: .nan"))
+                .find("footsteps.step_length = .nan: must be finite"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("step_length: 0.2", "step_length: .inf"))
+                .find("must be finite"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("step_length: 0.2", "step_length: 1e999")).find("must be finite"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("steps: 4", "steps: 4.5")).find("footsteps.steps = 4.5: must be "
+                                                               "an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("steps: 4", "steps: [4]")).find("footsteps.steps: must be an "
+                                                               "integer"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("foot: {length: 0.2, width: 0.1}", "foot: 0.2"))
+                .find("robot.foot = 0.2: must be a map"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("  mass: 40\n", "  mass:\n")).find("robot.mass: has no value"),
+            std::string::npos);
+}
+
+TEST(Scenario, MissingKeysAndEmptyOrBrokenFiles) {
+  EXPECT_NE(error_of(replaced("control_period: 0.02\n", ""))
+                .find("walk.yaml:1: (top level): missing key 'control_period'"),
+            std::string::npos);
+  EXPECT_EQ(error_of(""), "walk.yaml: empty scenario");
+  EXPECT_EQ(error_of("# only a comment\n"), "walk.yaml: empty scenario");
+  EXPECT_NE(error_of("robot: [1, 2\n").find("walk.yaml:"), std::string::npos);
+  EXPECT_NE(error_of("robot: [1, 2\n").find("YAML error"), std::string::npos);
+  EXPECT_NE(error_of("- 1\n- 2\n").find("(top level): must be a map"), std::string::npos);
+  EXPECT_NE(error_of(std::string(100, '[')).find("nesting deeper than 64"), std::string::npos);
+  std::string huge(kMaxScenarioBytes + 1, ' ');
+  EXPECT_NE(error_of(huge).find("larger than the limit"), std::string::npos);
+}
+
+TEST(Scenario, DurationsAreWholeControlPeriods) {
+  EXPECT_NE(error_of(replaced("single_support: 0.7", "single_support: 0.71"))
+                .find("timing.single_support = 0.71: must be a multiple of control_period "
+                      "(0.02 s)"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("control_period: 0.02", "control_period: 0.0000001"))
+                .find("control_period = 0.0000001: must be a whole number of microseconds"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("  period: 0.02", "  period: 0.03"))
+                .find("preview.period = 0.03: must be a multiple of control_period"),
+            std::string::npos);
+}
+
+TEST(Scenario, SamplePeriodMustKeepB1AwayFromZero) {
+  // h = 0.8 / 9.81: T^2 / 6 <= h / 2 needs T <= sqrt(3 h) = 0.4946 s.
+  EXPECT_EQ(error_of(replaced("  period: 0.02", "  period: 0.48")), "");
+  const std::string e = error_of(replaced("  period: 0.02", "  period: 0.5"));
+  EXPECT_NE(e.find("preview.period = 0.5: too long for the CoM height"), std::string::npos) << e;
+}
+
+TEST(Scenario, ExplicitFootstepsAreChecked) {
+  const std::string list = R"(footsteps:
+  - {x: 0, y: 0.1, side: left}
+  - {x: 0, y: -0.1, side: right}
+  - {x: 0.2, y: 0.1, theta: 0.1, side: left}
+  - {x: 0.2, y: -0.1, theta: 0.1, side: right}
+)";
+  const std::string gen = "footsteps:\n  steps: 4\n  step_length: 0.2\n  step_width: 0.2\n";
+  const Scenario s = parse_scenario(replaced(gen, list), "walk.yaml");
+  ASSERT_EQ(s.footsteps.size(), 4u);
+  EXPECT_EQ(s.footsteps[2].side, Side::left);
+  EXPECT_DOUBLE_EQ(s.footsteps[3].theta, 0.1);
+
+  std::string bad = list;
+  bad.replace(bad.find("theta: 0.1, side: left"), 22, "theta: 0.1, side: right");
+  EXPECT_NE(error_of(replaced(gen, bad)).find("footsteps[2].side = right: sides must "
+                                              "alternate"),
+            std::string::npos);
+  bad = list;
+  bad.replace(bad.find("{x: 0, y: 0.1, side: left}"), 26, "{x: 0, y: 0.1, side: up}");
+  EXPECT_NE(error_of(replaced(gen, bad)).find("footsteps[0].side = up: must be one of: left, "
+                                              "right"),
+            std::string::npos);
+  bad = list;
+  bad.replace(bad.find("theta: 0.1, side: left"), 10, "theta: 2.0");
+  EXPECT_NE(error_of(replaced(gen, bad)).find("footsteps[2].theta = 2: differs from "
+                                              "footsteps[1]"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(gen, "footsteps:\n  - {x: 0, y: 0, side: left}\n"))
+                .find("footsteps: must list at least the 2 initial feet"),
+            std::string::npos);
+}
+
+TEST(Scenario, GeneratorTurnAndSafetyMargin) {
+  EXPECT_NE(error_of(replaced("step_width: 0.2", "step_width: 0.2\n  turn: 1.6"))
+                .find("footsteps.turn = 1.6: must be less than pi/2"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("safety_margin: 0.01", "safety_margin: 0.05"))
+                .find("robot.safety_margin = 0.05: must be less than half"),
+            std::string::npos);
+}
+
+TEST(Scenario, DisturbancesNeedMassForImpulses) {
+  const std::string with =
+      std::string(kBase) + "disturbances:\n  - {t: 1.5, impulse: [0, 8]}\n"
+                           "  - {t: 0.5, velocity: [0.1, 0]}\n";
+  const Scenario s = parse_scenario(with, "walk.yaml");
+  ASSERT_EQ(s.disturbances.size(), 2u);
+  EXPECT_EQ(s.disturbances[0].t, 500000);  // sorted by time
+  EXPECT_DOUBLE_EQ(s.disturbances[1].delta_velocity.y(), 8.0 / 40.0);
+  std::string no_mass = with;
+  no_mass.replace(no_mass.find("  mass: 40\n"), 11, "");
+  EXPECT_NE(error_of(no_mass).find("disturbances[0].impulse: needs robot.mass"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kBase) + "disturbances:\n  - {t: 1.51, velocity: [0, 1]}\n")
+                .find("disturbances[0].t = 1.51: must be a multiple of control_period"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kBase) + "disturbances:\n  - {t: 1.5}\n")
+                .find("needs exactly one of 'impulse'"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kBase) + "disturbances:\n  - {t: 1.5, velocity: [0, 1, 2]}\n")
+                .find("disturbances[0].velocity: must be a list of 2 numbers"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kBase) + "disturbances:\n  - {t: 99, velocity: [0, 1]}\n")
+                .find("after the end of the walk"),
+            std::string::npos);
+}
+
+TEST(Scenario, HeightProfileAndSolver) {
+  const std::string with = std::string(kBase) +
+                           "height:\n  interpolation: linear\n  knots:\n"
+                           "    - {t: 1, z: 0.8}\n    - {t: 3, z: 0.7}\n"
+                           "solver: {mode: approximate, max_iterations: 50, hot_start: false}\n";
+  const Scenario s = parse_scenario(with, "walk.yaml");
+  EXPECT_DOUBLE_EQ(s.height.at(0), 0.8);
+  EXPECT_DOUBLE_EQ(s.height.at(2000000), 0.75);  // linear midpoint
+  EXPECT_DOUBLE_EQ(s.height.at(9000000), 0.7);
+  EXPECT_EQ(s.solver.label(), "as-approximate");
+  EXPECT_EQ(s.solver.active_set.max_iterations, 50);
+  EXPECT_FALSE(s.solver.hot_start);
+  std::string bad = with;
+  bad.replace(bad.find("{t: 3, z: 0.7}"), 14, "{t: 0.5, z: 0.7}");
+  EXPECT_NE(error_of(bad).find("height.knots[1].t = 0.5: must be later than the previous"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kBase) + "solver: {name: qp}\n")
+                .find("solver.name = qp: must be one of: as"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kBase) + "solver: {hot_start: maybe}\n")
+                .find("solver.hot_start = maybe: must be true or false"),
+            std::string::npos);
+}
+
+TEST(Scenario, WarnsAboutShortPreviews) {
+  const Scenario s = parse_scenario(replaced("samples: 75", "samples: 20"), "walk.yaml");
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("shorter than one step"), std::string::npos);
+}
+
+TEST(Scenario, LoadNamesTheFile) {
+  try {
+    load_scenario("/nonexistent/walk.yaml");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/walk.yaml: cannot open", 0), 0u);
+  }
+}
+
+}  // namespace
+}  // namespace zmpc::walking

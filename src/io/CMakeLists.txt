@@ -1,0 +1,1 @@
+target_sources(zmpc PRIVATE problem_json.cpp)

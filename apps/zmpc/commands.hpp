@@ -1,0 +1,37 @@
+#pragma once
+// The subcommands of `zmpc`. Each one lives in its own file and registers itself on the app
+// with an add_*_command() function that main.cpp calls; its callback does the work.
+//
+// Exit codes (docs/io.md): a command that returns normally exits with kExitSuccess. To end
+// otherwise it throws: CommandFailure for a chosen code, any other std::exception (e.g. the
+// std::invalid_argument of a bad input file) for kExitBadInput. main() prints the message as
+// one line on stderr, prefixed by "zmpc: ".
+
+#include <stdexcept>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace zmpc::cli {
+
+inline constexpr int kExitSuccess = 0;   ///< done (solve: status solved)
+inline constexpr int kExitUnsolved = 1;  ///< the solver ran but did not reach status solved
+inline constexpr int kExitBadInput = 2;  ///< bad input or usage, unreadable/unwritable file
+
+class CommandFailure : public std::runtime_error {
+ public:
+  CommandFailure(int exit_code, const std::string& message)
+      : std::runtime_error(message), exit_code_(exit_code) {}
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+/// `zmpc solve [FILE|-] [--solver as|ip|dense] [--mode exact|approximate] [-o FILE]`
+void add_solve_command(CLI::App& app);
+// Further commands add one declaration here and one call in main.cpp.
+
+}  // namespace zmpc::cli

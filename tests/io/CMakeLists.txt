@@ -1,0 +1,2 @@
+zmpc_add_test(test_problem_json test_problem_json.cpp)
+target_link_libraries(test_problem_json PRIVATE nlohmann_json::nlohmann_json)

@@ -45,9 +45,10 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
 
     // Dynamics, eq. (2.4): A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k.
     const Vector6 x_prev = state_at(p, s, k - 1);
-    const Vector6 predicted = in.A6() * x_prev + in.B6() * s.jerk.col(k - 1);
-    const Vector6 predicted_scale = in.A6().cwiseAbs() * x_prev.cwiseAbs() +
-                                    in.B6().cwiseAbs() * s.jerk.col(k - 1).cwiseAbs();
+    const Vector6 predicted = in.step(x_prev, Vector2(s.jerk.col(k - 1)));
+    const SampleDynamics in_abs = {in.T, std::abs(in.a13), std::abs(in.b1), in.b2};
+    const Vector6 predicted_scale =
+        in_abs.step(Vector6(x_prev.cwiseAbs()), Vector2(s.jerk.col(k - 1).cwiseAbs()));
     const double dyn = (predicted - x).lpNorm<Eigen::Infinity>();
     r.dynamics = std::max(r.dynamics, dyn);
     r.dynamics_relative = std::max(
@@ -62,9 +63,10 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
     // backward error): a product that cancels must not shrink its own yardstick.
     Vector6 coupling = Vector6::Zero(), coupling_scale = Vector6::Zero();
     if (k < n) {
-      const Matrix6 a = p.dynamics(k).A6();
-      coupling = a.transpose() * s.dynamics_multiplier.col(k);
-      coupling_scale = a.cwiseAbs().transpose() * s.dynamics_multiplier.col(k).cwiseAbs();
+      SampleDynamics a = p.dynamics(k);
+      coupling = a.transposed_state(s.dynamics_multiplier.col(k));
+      a.a13 = std::abs(a.a13);
+      coupling_scale = a.transposed_state(s.dynamics_multiplier.col(k).cwiseAbs());
     }
     const Vector2 mu = s.bound_multiplier.col(k - 1);
     const Vector2 r_mu = rotation(q) * mu;
@@ -81,8 +83,8 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
 
     // Stationarity in u_{k-1}: w_jerk u + B_{k-1}^T lambda_k.
     const Vector2 ju = w.jerk * s.jerk.col(k - 1);
-    const Vector2 bl = in.B6().transpose() * lambda;
-    const Vector2 bl_scale = in.B6().cwiseAbs().transpose() * lambda.cwiseAbs();
+    const Vector2 bl = in.transposed_input(lambda);
+    const Vector2 bl_scale = in_abs.transposed_input(lambda.cwiseAbs());
     const double su = (ju + bl).lpNorm<Eigen::Infinity>();
     r.stationarity = std::max(r.stationarity, su);
     r.stationarity_relative = std::max(

@@ -148,18 +148,18 @@ void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
         const double cs = rot(0, k - 1), sn = rot(1, k - 1);
         const Vector2 z = guess->zmp(k);
         v = a == 0 ? cs * z.x() + sn * z.y() : -sn * z.x() + cs * z.y();
-        v = std::fmin(std::fmax(v, lo), hi);
-        if (!std::isfinite(v)) v = std::fmin(std::fmax(ref(a, k - 1), lo), hi);
+        v = std::min(std::max(v, lo), hi);
+        if (!std::isfinite(v)) v = std::min(std::max(ref(a, k - 1), lo), hi);
       } else if (std::isfinite(lo) && std::isfinite(hi)) v = 0.5 * (lo + hi);
-      else v = std::fmin(std::fmax(ref(a, k - 1), lo), hi);
+      else v = std::min(std::max(ref(a, k - 1), lo), hi);
       zbar(a) = v;
     }
-    const Vector6 free_motion = schur.stage(k - 1).dynamics.A6() * x;
+    const Vector6 free_motion = schur.stage(k - 1).dynamics.step(x, Vector2::Zero());
     const SampleDynamics& d = schur.stage(k - 1).dynamics;
     const double cs = rot(0, k - 1), sn = rot(1, k - 1);
     const Vector2 z(cs * zbar.x() - sn * zbar.y(), sn * zbar.x() + cs * zbar.y());
     const Vector2 jerk((z.x() - free_motion(0)) / d.b1, (z.y() - free_motion(3)) / d.b1);
-    x = free_motion + d.B6() * jerk;
+    x = d.step(x, jerk);
     u.col(k - 1) = jerk;
     cbar.col(k - 1) = x;
     cbar(0, k - 1) = zbar.x(), cbar(3, k - 1) = zbar.y();  // exactly on the chosen point
@@ -188,15 +188,18 @@ double ActiveSetSolver::Workspace::solve_eqp() {
   cbar_next.leftCols(n) = y_state.leftCols(n);
   u_next.leftCols(n).setZero();
   lambda.leftCols(n).setZero();
-  double defect = 0.0;
-  for (int pass = 0; pass <= settings.refinement_steps; ++pass) {
+  double defect = 0.0, previous = INFINITY;
+  for (int pass = 0;; ++pass) {
     defect = dynamics_defect();  // into rhs
-    if (pass > 0 && !(defect > settings.refinement_tolerance)) break;
+    // Stop at the tolerance, when out of passes, or when a pass no longer halves it.
+    if (pass > 0 && (!(defect > settings.refinement_tolerance) ||
+                     pass > settings.refinement_steps || defect > 0.5 * previous))
+      break;
+    previous = defect;
     schur.solve(rhs.leftCols(n));
     lambda.leftCols(n) += rhs.leftCols(n);
     apply_correction();
   }
-  if (defect > settings.refinement_tolerance) defect = dynamics_defect();
   return defect;
 }
 
@@ -217,11 +220,11 @@ double ActiveSetSolver::Workspace::dynamics_defect() {
       const Vector3 m = prev.segment<3>(o).cwiseAbs();  // |A| |x| + |B| |u|, row by row
       const double au = std::abs(ua);
       const double magnitude =
-          std::fmax(m(0) + d.T * m(1) + std::abs(d.a13) * m(2) + std::abs(d.b1) * au,
-                    std::fmax(m(1) + d.T * m(2) + d.b2 * au, m(2) + d.T * au));
-      scale = std::fmax(scale, std::fmax(magnitude, xk.segment<3>(o).cwiseAbs().maxCoeff()));
+          std::max(m(0) + d.T * m(1) + std::abs(d.a13) * m(2) + std::abs(d.b1) * au,
+                    std::max(m(1) + d.T * m(2) + d.b2 * au, m(2) + d.T * au));
+      scale = std::max(scale, std::max(magnitude, xk.segment<3>(o).cwiseAbs().maxCoeff()));
     }
-    largest = std::fmax(largest, rhs.col(k - 1).cwiseAbs().maxCoeff() / scale);
+    largest = std::max(largest, rhs.col(k - 1).cwiseAbs().maxCoeff() / scale);
     prev = xk;
   }
   return largest;
@@ -233,15 +236,14 @@ void ActiveSetSolver::Workspace::apply_correction() {
   for (int k = 1; k <= n; ++k) {
     const Vector6 g = lagrangian_gradient(rhs, k);
     cbar_next.col(k - 1) -= schur.stage(k - 1).d_state.cwiseProduct(g);
-    u_next.col(k - 1) -=
-        (1.0 / w_jerk) * (schur.stage(k - 1).dynamics.B6().transpose() * rhs.col(k - 1));
+    u_next.col(k - 1) -= (1.0 / w_jerk) * schur.stage(k - 1).dynamics.transposed_input(rhs.col(k - 1));
   }
 }
 
 // E^T l restricted to cbar_k, in the rotated variables.
 Vector6 ActiveSetSolver::Workspace::lagrangian_gradient(const Matrix6X& l, int k) const {
   Vector6 g = -l.col(k - 1);
-  if (k < n) g += schur.stage(k).dynamics.A6().transpose() * l.col(k);
+  if (k < n) g += schur.stage(k).dynamics.transposed_state(l.col(k));
   const double cs = rot(0, k - 1), sn = rot(1, k - 1);
   const double gx = g(0), gy = g(3);
   g(0) = cs * gx + sn * gy, g(3) = -sn * gx + cs * gy;
@@ -285,10 +287,10 @@ SolveStatus ActiveSetSolver::Workspace::run() {
         const double v = cbar(c, k - 1), step = cbar_next(c, k - 1) - v;
         if (step > settings.step_tolerance && std::isfinite(upper(a, k - 1))) {
           const double t = (upper(a, k - 1) - v) / step;
-          if (t < tau) tau = std::fmax(t, 0.0), block_k = k, block_a = a, block_side = BoundState::upper;
+          if (t < tau) tau = std::max(t, 0.0), block_k = k, block_a = a, block_side = BoundState::upper;
         } else if (step < -settings.step_tolerance && std::isfinite(lower(a, k - 1))) {
           const double t = (lower(a, k - 1) - v) / step;
-          if (t < tau) tau = std::fmax(t, 0.0), block_k = k, block_a = a, block_side = BoundState::lower;
+          if (t < tau) tau = std::max(t, 0.0), block_k = k, block_a = a, block_side = BoundState::lower;
         }
       }
     }
@@ -322,7 +324,7 @@ SolveStatus ActiveSetSolver::Workspace::run() {
         const BoundState b = working.at(k, a);
         if (b == BoundState::free) continue;
         const double mu = multiplier(k, a);
-        const double scale = std::fmax(1.0, w_zmp * std::abs(cbar(component(a), k - 1) - ref(a, k - 1)));
+        const double scale = std::max(1.0, w_zmp * std::abs(cbar(component(a), k - 1) - ref(a, k - 1)));
         // Lower bound: mu >= 0 required; upper: mu <= 0.
         const double wrong = (b == BoundState::lower ? -mu : mu) / scale;
         if (wrong > settings.multiplier_tolerance && wrong > worst) worst = wrong, drop_k = k, drop_a = a;

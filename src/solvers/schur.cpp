@@ -35,25 +35,86 @@ void add_input(Matrix6& m, int o, const SampleDynamics& d, double du) {
     for (int c = r; c < 3; ++c) m(o + r, o + c) += du * b[r] * b[c];
 }
 
-// In-place Cholesky of a symmetric 6x6 (upper triangle read, lower written).
-bool cholesky6(Matrix6& m) {
-  for (int j = 0; j < 6; ++j) {
-    for (int i = j; i < 6; ++i) m(i, j) = m(j, i);  // mirror the column from the upper part
-  }
-  for (int j = 0; j < 6; ++j) {
-    double d = m(j, j);
-    for (int k = 0; k < j; ++k) d -= m(j, k) * m(j, k);
+// Small dense kernels on the S x S sub-block at offset o of 6x6 blocks: S = 3 for one axis
+// when x and y are decoupled, S = 6 when the rotation couples them (eq. 5.4).
+
+// In-place Cholesky of the symmetric sub-block (upper triangle read, lower written).
+template <int S>
+bool cholesky(Matrix6& m, int o) {
+  for (int j = 0; j < S; ++j) {
+    double d = m(o + j, o + j);
+    for (int k = 0; k < j; ++k) d -= m(o + j, o + k) * m(o + j, o + k);
     if (!(d > 0.0) || !std::isfinite(d)) return false;
-    const double l = std::sqrt(d);
-    m(j, j) = l;
-    for (int i = j + 1; i < 6; ++i) {
-      double v = m(i, j);
-      for (int k = 0; k < j; ++k) v -= m(i, k) * m(j, k);
-      m(i, j) = v / l;
+    const double l = std::sqrt(d), inv = 1.0 / l;
+    m(o + j, o + j) = l;
+    for (int i = j + 1; i < S; ++i) {
+      double v = m(o + j, o + i);  // the upper triangle holds S_ij
+      for (int k = 0; k < j; ++k) v -= m(o + i, o + k) * m(o + j, o + k);
+      m(o + i, o + j) = v * inv;
     }
-    for (int i = 0; i < j; ++i) m(i, j) = 0.0;
   }
+  for (int j = 0; j < S; ++j)
+    for (int i = 0; i < j; ++i) m(o + i, o + j) = 0.0;
   return true;
+}
+
+// x := X L^-T for the sub-block rows and columns at o (solve X L^T = B row by row).
+template <int S>
+void solve_right_transposed(const Matrix6& l, Matrix6& x, int o) {
+  for (int r = 0; r < S; ++r) {
+    for (int j = 0; j < S; ++j) {
+      double v = x(o + r, o + j);
+      for (int k = 0; k < j; ++k) v -= x(o + r, o + k) * l(o + j, o + k);
+      x(o + r, o + j) = v / l(o + j, o + j);
+    }
+  }
+}
+
+// m -= X X^T on the sub-block (upper triangle only).
+template <int S>
+void subtract_outer(Matrix6& m, const Matrix6& x, int o) {
+  for (int r = 0; r < S; ++r)
+    for (int c = r; c < S; ++c) {
+      double v = 0.0;
+      for (int k = 0; k < S; ++k) v += x(o + r, o + k) * x(o + c, o + k);
+      m(o + r, o + c) -= v;
+    }
+}
+
+template <int S>
+void forward(const Matrix6& l, double* b, int o) {  // b := L^-1 b
+  for (int i = 0; i < S; ++i) {
+    double v = b[o + i];
+    for (int k = 0; k < i; ++k) v -= l(o + i, o + k) * b[o + k];
+    b[o + i] = v / l(o + i, o + i);
+  }
+}
+
+template <int S>
+void backward(const Matrix6& l, double* b, int o) {  // b := L^-T b
+  for (int i = S - 1; i >= 0; --i) {
+    double v = b[o + i];
+    for (int k = i + 1; k < S; ++k) v -= l(o + k, o + i) * b[o + k];
+    b[o + i] = v / l(o + i, o + i);
+  }
+}
+
+template <int S>
+void multiply_subtract(const Matrix6& a, const double* x, double* b, int o) {  // b -= A x
+  for (int i = 0; i < S; ++i) {
+    double v = 0.0;
+    for (int k = 0; k < S; ++k) v += a(o + i, o + k) * x[o + k];
+    b[o + i] -= v;
+  }
+}
+
+template <int S>
+void multiply_transposed_subtract(const Matrix6& a, const double* x, double* b, int o) {
+  for (int i = 0; i < S; ++i) {  // b -= A^T x
+    double v = 0.0;
+    for (int k = 0; k < S; ++k) v += a(o + k, o + i) * x[o + k];
+    b[o + i] -= v;
+  }
 }
 
 }  // namespace
@@ -62,6 +123,7 @@ void BlockTridiagonalSchur::reserve(int max_blocks) {
   stages_.resize(static_cast<std::size_t>(max_blocks));
   l_diag_.resize(static_cast<std::size_t>(max_blocks));
   l_sub_.resize(static_cast<std::size_t>(max_blocks));
+  coupled_.assign(static_cast<std::size_t>(max_blocks), 0);
 }
 
 void BlockTridiagonalSchur::set_size(int n) { n_ = n; }
@@ -104,16 +166,29 @@ Matrix6 BlockTridiagonalSchur::subdiagonal_block(int i) const {
 }
 
 bool BlockTridiagonalSchur::factor(int first) {
-  for (int i = first < 0 ? 0 : first; i < n_; ++i) {
+  if (first < 0) first = 0;
+  for (int i = first; i < n_; ++i) {
+    // Block rows up to i are x/y decoupled while no stage up to i couples them (eq. 5.4).
+    const bool coupled_before = i > 0 && coupled_[i - 1];
+    const RotatedWeights w = rotated(stage(i));
+    coupled_[i] = coupled_before || w.zxy != 0.0;
     Matrix6 m = diagonal_block(i);
-    if (i > 0) m.noalias() -= l_sub_[i - 1] * l_sub_[i - 1].transpose();  // eq. (5.6)
-    if (!cholesky6(m)) return false;
+    bool ok;
+    if (!coupled_[i]) {
+      if (i > 0) subtract_outer<3>(m, l_sub_[i - 1], 0), subtract_outer<3>(m, l_sub_[i - 1], 3);
+      ok = cholesky<3>(m, 0) && cholesky<3>(m, 3);
+      m(0, 3) = m(3, 0) = 0.0;  // no coupling: exact zeros, not rounding
+    } else {
+      if (i > 0) subtract_outer<6>(m, l_sub_[i - 1], 0);  // eq. (5.6)
+      ok = cholesky<6>(m, 0);
+    }
+    if (!ok) return false;
     l_diag_[i] = m;
-    if (i + 1 < n_) {
-      // L_{i+1,i} = S_{i+1,i} L_ii^{-T}: solve L_ii X^T = S_{i+1,i}^T.
-      Matrix6 x = subdiagonal_block(i).transpose();
-      l_diag_[i].triangularView<Eigen::Lower>().solveInPlace(x);
-      l_sub_[i] = x.transpose();
+    if (i + 1 < n_) {  // L_{i+1,i} = S_{i+1,i} L_ii^-T
+      Matrix6 x = subdiagonal_block(i);
+      if (!coupled_[i]) solve_right_transposed<3>(m, x, 0), solve_right_transposed<3>(m, x, 3);
+      else solve_right_transposed<6>(m, x, 0);
+      l_sub_[i] = x;
     }
   }
   return true;
@@ -121,12 +196,30 @@ bool BlockTridiagonalSchur::factor(int first) {
 
 void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   for (int i = 0; i < n_; ++i) {  // forward: L y = b
-    if (i > 0) b.col(i).noalias() -= l_sub_[i - 1] * b.col(i - 1);
-    l_diag_[i].triangularView<Eigen::Lower>().solveInPlace(b.col(i));
+    double* bi = b.col(i).data();
+    if (coupled_[i]) {
+      if (i > 0) multiply_subtract<6>(l_sub_[i - 1], b.col(i - 1).data(), bi, 0);
+      forward<6>(l_diag_[i], bi, 0);
+    } else {
+      if (i > 0) {
+        multiply_subtract<3>(l_sub_[i - 1], b.col(i - 1).data(), bi, 0);
+        multiply_subtract<3>(l_sub_[i - 1], b.col(i - 1).data(), bi, 3);
+      }
+      forward<3>(l_diag_[i], bi, 0), forward<3>(l_diag_[i], bi, 3);
+    }
   }
   for (int i = n_ - 1; i >= 0; --i) {  // backward: L^T x = y
-    if (i + 1 < n_) b.col(i).noalias() -= l_sub_[i].transpose() * b.col(i + 1);
-    l_diag_[i].triangularView<Eigen::Lower>().transpose().solveInPlace(b.col(i));
+    double* bi = b.col(i).data();
+    if (coupled_[i]) {
+      if (i + 1 < n_) multiply_transposed_subtract<6>(l_sub_[i], b.col(i + 1).data(), bi, 0);
+      backward<6>(l_diag_[i], bi, 0);
+    } else {
+      if (i + 1 < n_) {
+        multiply_transposed_subtract<3>(l_sub_[i], b.col(i + 1).data(), bi, 0);
+        multiply_transposed_subtract<3>(l_sub_[i], b.col(i + 1).data(), bi, 3);
+      }
+      backward<3>(l_diag_[i], bi, 0), backward<3>(l_diag_[i], bi, 3);
+    }
   }
 }
 

@@ -34,6 +34,22 @@ struct SampleDynamics {
   Vector3 step(const Vector3& x, double u) const {
     return {x(0) + T * x(1) + a13 * x(2) + b1 * u, x(1) + T * x(2) + b2 * u, x(2) + T * u};
   }
+  /// Both axes: A6 x + B6 u, A6^T l and B6^T l without forming the matrices.
+  Vector6 step(const Vector6& x, const Vector2& u) const {
+    Vector6 y;
+    y.head<3>() = step(Vector3(x.head<3>()), u.x());
+    y.tail<3>() = step(Vector3(x.tail<3>()), u.y());
+    return y;
+  }
+  Vector6 transposed_state(const Vector6& l) const {
+    Vector6 y;
+    for (int o = 0; o < 6; o += 3)
+      y.segment<3>(o) << l(o), T * l(o) + l(o + 1), a13 * l(o) + T * l(o + 1) + l(o + 2);
+    return y;
+  }
+  Vector2 transposed_input(const Vector6& l) const {
+    return {b1 * l(0) + b2 * l(1) + T * l(2), b1 * l(3) + b2 * l(4) + T * l(5)};
+  }
   Matrix3 A() const {
     Matrix3 m;
     m << 1.0, T, a13, 0.0, 1.0, T, 0.0, 0.0, 1.0;

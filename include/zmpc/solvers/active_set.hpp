@@ -24,9 +24,9 @@ struct ActiveSetSettings {
   double step_tolerance = 1e-13;
   /// Iterative refinement of each equality-constrained solve (eq. 5.9): at most this many
   /// extra Schur solves, stopping once the dynamics defect is below refinement_tolerance
-  /// (relative to the state's scale).
+  /// (relative to the magnitude of its terms) or when a pass no longer halves it.
   int refinement_steps = 8;
-  double refinement_tolerance = 1e-14;
+  double refinement_tolerance = 1e-12;
   /// A solve whose dynamics defect stays above this after refinement ends with
   /// numerical_failure instead of returning an inaccurate point as solved.
   double accuracy_tolerance = 1e-10;

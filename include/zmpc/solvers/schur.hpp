@@ -59,6 +59,9 @@ class BlockTridiagonalSchur {
   std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> stages_;
   Blocks l_diag_;  ///< L_ii, lower triangular
   Blocks l_sub_;   ///< L_{i+1,i}
+  /// Whether block row i (and so every later one) couples x and y; 0 rows are factored
+  /// as two 3x3 problems, one per axis (eq. 5.4).
+  std::vector<char> coupled_;
 };
 
 }  // namespace zmpc

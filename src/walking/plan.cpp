@@ -57,7 +57,7 @@ std::array<Vector2, 4> Rectangle::corners() const {
           centre + r * Vector2(-hx, hy), centre + r * Vector2(-hx, -hy)};
 }
 
-// (W2.1): (1-s) R_a + s R_b = lambda R(theta_a + psi), so the rectangle of half sizes
+// (W3.1): (1-s) R_a + s R_b = lambda R(theta_a + psi), so the rectangle of half sizes
 // lambda * half at angle theta_a + psi around (1-s) p_a + s p_b is made of the points
 // (1-s) q_a + s q_b with q_a, q_b corresponding points of the two feet.
 Rectangle interpolate_support(const Vector2& pa, double theta_a, const Vector2& pb,

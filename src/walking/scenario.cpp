@@ -486,6 +486,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       sc.warnings.push_back("the preview (" + fmt(to_seconds(horizon)) +
                             " s) is shorter than one step (" + fmt(to_seconds(step)) +
                             " s): the walk may lose balance");
+    if (sc.preview.first_sample == FirstSample::control && sc.control_period < sc.preview.period)
+      sc.warnings.push_back(
+          "preview.first_sample = control with a control period (" +
+          fmt(to_seconds(sc.control_period)) + " s) shorter than preview.period (" +
+          fmt(to_seconds(sc.preview.period)) +
+          " s): the objective weighs the short first sample like a full one, which delays "
+          "the response and can make the walk fall (docs/walking.md, Sec. 5.4)");
     const double acc = sc.height.max_vertical_acceleration();
     if (acc > 0.05 * kGravity)
       sc.warnings.push_back("the height profile accelerates the CoM vertically by up to " +

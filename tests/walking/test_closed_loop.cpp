@@ -266,7 +266,7 @@ TEST(ClosedLoop, NonuniformSamplesVaryInLength) {
 // 5 ms control with 20 ms samples. check_outputs() already holds it to the strict checks
 // (exact integration over the 5 ms control period, the ZMP inside the rectangle at every
 // tick). Here: against the same walk at 20 ms control, replanning 4 times as often changes
-// the motion only a little (measured: CoM 3.5 mm while walking, 8.7 mm during the final
+// the motion only a little (measured: CoM 3.8 mm while walking, 8.7 mm during the final
 // stop; ZMP 14 mm), bounded by a quarter of the rectangle's 4 cm half width for the CoM
 // and a half for the ZMP; and the hot start shifts by one sample exactly when a grid point
 // has passed.

@@ -149,7 +149,7 @@ TEST(WalkPlan, SingleSupportIsTheMarginRectangleOfTheStanceFoot) {
   }
 }
 
-// (W2.1): every double-support rectangle lies in the convex hull of the two feet, at least
+// (W3.1): every double-support rectangle lies in the convex hull of the two feet, at least
 // the safety margin inside it.
 TEST(WalkPlan, DoubleSupportRectanglesStayInsideTheFeetsHull) {
   FootGeometry foot;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -245,6 +246,16 @@ TEST(Scenario, WarnsAboutShortPreviews) {
   EXPECT_NE(s.warnings[0].find("shorter than one step"), std::string::npos);
 }
 
+TEST(Scenario, WarnsAboutAShortFirstSample) {
+  const Scenario s = parse_scenario(
+      replaced("  period: 0.02\n", "  period: 0.04\n  first_sample: control\n"), "walk.yaml");
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("first_sample = control"), std::string::npos);
+  const Scenario same = parse_scenario(
+      replaced("  period: 0.02\n", "  period: 0.02\n  first_sample: control\n"), "walk.yaml");
+  EXPECT_TRUE(same.warnings.empty());  // dt = T: the first sample is a regular one
+}
+
 TEST(Scenario, LoadNamesTheFile) {
   try {
     load_scenario("/nonexistent/walk.yaml");
@@ -252,6 +263,45 @@ TEST(Scenario, LoadNamesTheFile) {
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/walk.yaml: cannot open", 0), 0u);
   }
+}
+
+// Seeded random byte edits of a valid scenario: each either parses into a scenario whose
+// first QP is valid, or fails with std::invalid_argument; nothing else may escape.
+TEST(Scenario, RandomEditsParseOrFailCleanly) {
+  std::mt19937 rng(12345);
+  const std::string base = std::string(kBase) +
+                           "height:\n  knots: [{t: 0, z: 0.8}, {t: 2, z: 0.7}]\n"
+                           "disturbances:\n  - {t: 1.5, impulse: [0, 8]}\n";
+  const char alphabet[] = "0123456789.-e:,[]{}# \nabcxyz";
+  int parsed = 0, rejected = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = base;
+    const int edits = 1 + static_cast<int>(rng() % 3);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = rng() % text.size();
+      switch (rng() % 3) {
+        case 0: text[at] = alphabet[rng() % (sizeof alphabet - 1)]; break;
+        case 1: text.erase(at, 1 + rng() % 4); break;
+        default: text.insert(at, 1, alphabet[rng() % (sizeof alphabet - 1)]); break;
+      }
+    }
+    try {
+      const Scenario sc = parse_scenario(text, "fuzz.yaml");
+      const WalkPlan plan = sc.plan();
+      PreviewBuilder builder(sc.preview, sc.control_period);
+      Problem p;
+      p.weights = sc.weights;
+      builder.build(plan, sc.height, 0, CoMState{}, p);
+      EXPECT_TRUE(check_problem(p).ok) << check_problem(p).message << "\n" << text;
+      ++parsed;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("fuzz.yaml", 0), 0u) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+      ++rejected;
+    }
+  }
+  EXPECT_GT(parsed, 20);  // both outcomes are exercised (about 2% still parse)
+  EXPECT_GT(rejected, 100);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 // Every support region is a rectangle (the paper assumes rectangles, Sec. III-A):
 //   single support: the stance foot, shrunk by the safety margin, rotated with the foot;
 //   double support from foot A to foot B at fraction s in [0, 1]: centre (1-s) p_A + s p_B,
-//   angle theta_A + psi(s), half sizes lambda(s) times the foot's, eq. (W2.1), which is the
+//   angle theta_A + psi(s), half sizes lambda(s) times the foot's, eq. (W3.1), which is the
 //   largest copy of the foot inside (1-s) A + s B, a subset of the convex hull of A and B.
 // Phases refer to footsteps by index, so moving a footstep mid-walk (footstep adaptation)
 // moves every support that uses it.
@@ -67,7 +67,7 @@ struct Rectangle {
   std::array<Vector2, 4> corners() const;
 };
 
-/// The rectangle between foot rectangles a and b (same half sizes) at fraction s, (W2.1).
+/// The rectangle between foot rectangles a and b (same half sizes) at fraction s, (W3.1).
 Rectangle interpolate_support(const Vector2& pa, double theta_a, const Vector2& pb,
                               double theta_b, const Vector2& half_size, double s);
 

@@ -32,6 +32,8 @@ class CommandFailure : public std::runtime_error {
 
 /// `zmpc solve [FILE|-] [--solver as|ip|dense] [--mode exact|approximate] [-o FILE]`
 void add_solve_command(CLI::App& app);
+/// `zmpc walk SCENARIO.yaml --out DIR [--no-plots]` (docs/walking.md); exit 3 if it fell
+void add_walk_command(CLI::App& app);
 // Further commands add one declaration here and one call in main.cpp.
 
 }  // namespace zmpc::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("zmpc ") + ZMPC_VERSION);
   app.require_subcommand(1);
   cli::add_solve_command(app);
+  cli::add_walk_command(app);
 
   try {
     app.parse(argc, argv);

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "zmpc/io/problem_json.hpp"
 #include "zmpc/solvers/active_set.hpp"
+#include "zmpc/solvers/dense.hpp"
 
 namespace zmpc::cli {
 namespace {
@@ -44,6 +45,14 @@ void run_active_set(const Problem& problem, const SolveOptions& options, SolverR
   run.message = run.info.message != nullptr ? run.info.message : "";
 }
 
+void run_dense(const Problem& problem, const SolveOptions&, SolverRun& run) {
+  DenseSolver solver(problem.size());  // condensed formulation + Goldfarb-Idnani
+  solver.solve(problem);
+  run.solution = solver.solution();
+  run.info = solver.info();
+  run.message = run.info.message != nullptr ? run.info.message : "";
+}
+
 using SolveFunction = void (*)(const Problem&, const SolveOptions&, SolverRun&);
 
 /// The solvers, one line each; solve == nullptr: named but not written yet.
@@ -59,7 +68,8 @@ constexpr SolverEntry kSolvers[] = {
     {"as", "exact primal active set (ActiveSetSolver), the default", run_active_set,
      "exact, approximate", true},
     {"ip", "interior point", nullptr, nullptr, true},
-    {"dense", "dense reference", nullptr, nullptr, false},
+    {"dense", "dense condensed formulation, Goldfarb-Idnani (the paper's baseline)", run_dense,
+     nullptr, false},
 };
 
 std::string available_solvers() {

@@ -486,6 +486,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       sc.warnings.push_back("the preview (" + fmt(to_seconds(horizon)) +
                             " s) is shorter than one step (" + fmt(to_seconds(step)) +
                             " s): the walk may lose balance");
+    if (sc.preview.sampling == Sampling::uniform &&
+        sc.preview.first_sample == FirstSample::regular && sc.control_period < sc.preview.period)
+      sc.warnings.push_back(
+          "preview.sampling = uniform with a control period shorter than preview.period: the "
+          "samples slide with the clock, so the ZMP at most control ticks is not a QP sample "
+          "and the hot start matches poorly; 'aligned' keeps the samples on a fixed grid "
+          "(docs/walking.md, Sec. 5.3)");
     if (sc.preview.first_sample == FirstSample::control && sc.control_period < sc.preview.period)
       sc.warnings.push_back(
           "preview.first_sample = control with a control period (" +

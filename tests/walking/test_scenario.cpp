@@ -254,6 +254,13 @@ TEST(Scenario, WarnsAboutAShortFirstSample) {
   const Scenario same = parse_scenario(
       replaced("  period: 0.02\n", "  period: 0.02\n  first_sample: control\n"), "walk.yaml");
   EXPECT_TRUE(same.warnings.empty());  // dt = T: the first sample is a regular one
+  const Scenario sliding =
+      parse_scenario(replaced("  period: 0.02\n", "  period: 0.04\n"), "walk.yaml");
+  ASSERT_EQ(sliding.warnings.size(), 1u);
+  EXPECT_NE(sliding.warnings[0].find("samples slide with the clock"), std::string::npos);
+  const Scenario grid = parse_scenario(
+      replaced("  period: 0.02\n", "  period: 0.04\n  sampling: aligned\n"), "walk.yaml");
+  EXPECT_TRUE(grid.warnings.empty());
 }
 
 TEST(Scenario, LoadNamesTheFile) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Geometry>
 
 namespace zmpc {
 namespace {
@@ -13,7 +12,6 @@ Vector6 state_at(const Problem& p, const Solution& s, int k) {
   return k == 0 ? p.initial.stacked() : Vector6(s.state.col(k - 1));
 }
 
-Eigen::Rotation2Dd rotation(const PreviewSample& q) { return Eigen::Rotation2Dd(q.theta); }
 
 }  // namespace
 
@@ -69,7 +67,8 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
       coupling_scale = a.transposed_state(s.dynamics_multiplier.col(k).cwiseAbs());
     }
     const Vector2 mu = s.bound_multiplier.col(k - 1);
-    const Vector2 r_mu = rotation(q) * mu;
+    const double cs = std::cos(q.theta), sn = std::sin(q.theta);  // R(theta_k)
+    const Vector2 r_mu(cs * mu.x() - sn * mu.y(), sn * mu.x() + cs * mu.y());
     Vector6 bound_term = Vector6::Zero();
     bound_term(0) = r_mu.x();
     bound_term(3) = r_mu.y();
@@ -92,7 +91,7 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
         su / std::max({1.0, ju.lpNorm<Eigen::Infinity>(), bl_scale.lpNorm<Eigen::Infinity>()}));
 
     // Bounds on R^T z and complementarity with mu (positive: lower, negative: upper).
-    const Vector2 local = rotation(q).inverse() * Vector2(x(0), x(3));
+    const Vector2 local(cs * x(0) + sn * x(3), -sn * x(0) + cs * x(3));  // R^T z
     for (int a = 0; a < 2; ++a) {
       const double lo = q.zmp_min(a), hi = q.zmp_max(a), v = local(a);
       r.bound_violation = std::max({r.bound_violation, lo - v, v - hi});

@@ -123,7 +123,7 @@ void BlockTridiagonalSchur::reserve(int max_blocks) {
   stages_.resize(static_cast<std::size_t>(max_blocks));
   l_diag_.resize(static_cast<std::size_t>(max_blocks));
   l_sub_.resize(static_cast<std::size_t>(max_blocks));
-  coupled_.assign(static_cast<std::size_t>(max_blocks), 0);
+  coupled_.assign(static_cast<std::size_t>(max_blocks), 1);  // forces clearing on first use
 }
 
 void BlockTridiagonalSchur::set_size(int n) { n_ = n; }
@@ -165,29 +165,87 @@ Matrix6 BlockTridiagonalSchur::subdiagonal_block(int i) const {
   return m;
 }
 
+// One axis of a decoupled block row, in place (eq. 5.5-5.6): the 3x3 blocks at (o, o) of
+// L_ii and L_{i+1,i}; p, v, a are the axis' entries of W_{i+1}, prev those of W_i.
+bool BlockTridiagonalSchur::factor_axis(int i, int o, double p, double v, double a,
+                                        const double* prev) {
+  const SampleDynamics& d = stage(i).dynamics;
+  const double du = stage(i).d_jerk(o / 3), T = d.T, a13 = d.a13;
+  // S_ii = W_{i+1} + du B B^T + A W_i A^T (upper triangle).
+  double m00 = p + du * d.b1 * d.b1, m01 = du * d.b1 * d.b2, m02 = du * d.b1 * T;
+  double m11 = v + du * d.b2 * d.b2, m12 = du * d.b2 * T, m22 = a + du * T * T;
+  if (i > 0) {
+    const double pp = prev[0], pv = prev[1], pa = prev[2];
+    m00 += pp + T * T * pv + a13 * a13 * pa, m01 += T * pv + a13 * T * pa, m02 += a13 * pa;
+    m11 += pv + T * T * pa, m12 += T * pa, m22 += pa;
+    const Matrix6& x = l_sub_[i - 1];  // minus L_{i,i-1} L_{i,i-1}^T
+    const double x00 = x(o, o), x01 = x(o, o + 1), x02 = x(o, o + 2);
+    const double x10 = x(o + 1, o), x11 = x(o + 1, o + 1), x12 = x(o + 1, o + 2);
+    const double x20 = x(o + 2, o), x21 = x(o + 2, o + 1), x22 = x(o + 2, o + 2);
+    m00 -= x00 * x00 + x01 * x01 + x02 * x02, m01 -= x00 * x10 + x01 * x11 + x02 * x12;
+    m02 -= x00 * x20 + x01 * x21 + x02 * x22, m11 -= x10 * x10 + x11 * x11 + x12 * x12;
+    m12 -= x10 * x20 + x11 * x21 + x12 * x22, m22 -= x20 * x20 + x21 * x21 + x22 * x22;
+  }
+  // Cholesky of the 3x3.
+  if (!(m00 > 0.0)) return false;
+  const double l00 = std::sqrt(m00), l10 = m01 / l00, l20 = m02 / l00;
+  const double d11 = m11 - l10 * l10;
+  if (!(d11 > 0.0)) return false;
+  const double l11 = std::sqrt(d11), l21 = (m12 - l20 * l10) / l11;
+  const double d22 = m22 - l20 * l20 - l21 * l21;
+  if (!(d22 > 0.0) || !std::isfinite(d22)) return false;
+  const double l22 = std::sqrt(d22);
+  Matrix6& l = l_diag_[i];
+  l(o, o) = l00, l(o + 1, o) = l10, l(o + 2, o) = l20;
+  l(o + 1, o + 1) = l11, l(o + 2, o + 1) = l21, l(o + 2, o + 2) = l22;
+  l(o, o + 1) = l(o, o + 2) = l(o + 1, o + 2) = 0.0;
+  if (i + 1 < n_) {
+    // L_{i+1,i} = S_{i+1,i} L_ii^-T with S_{i+1,i} = -A_{i+1} diag(p, v, a): rows of the
+    // upper-triangular [p, T' v, a13' a; 0, v, T' a; 0, 0, a], negated.
+    const SampleDynamics& dn = stage(i + 1).dynamics;
+    const double rows[3][3] = {{-p, -dn.T * v, -dn.a13 * a}, {0.0, -v, -dn.T * a}, {0.0, 0.0, -a}};
+    Matrix6& x = l_sub_[i];
+    for (int r = 0; r < 3; ++r) {
+      const double y0 = rows[r][0] / l00;
+      const double y1 = (rows[r][1] - y0 * l10) / l11;
+      const double y2 = (rows[r][2] - y0 * l20 - y1 * l21) / l22;
+      x(o + r, o) = y0, x(o + r, o + 1) = y1, x(o + r, o + 2) = y2;
+    }
+  }
+  return true;
+}
+
 bool BlockTridiagonalSchur::factor(int first) {
   if (first < 0) first = 0;
   for (int i = first; i < n_; ++i) {
     // Block rows up to i are x/y decoupled while no stage up to i couples them (eq. 5.4).
     const bool coupled_before = i > 0 && coupled_[i - 1];
     const RotatedWeights w = rotated(stage(i));
+    const bool was_coupled = coupled_[i];
     coupled_[i] = coupled_before || w.zxy != 0.0;
-    Matrix6 m = diagonal_block(i);
-    bool ok;
     if (!coupled_[i]) {
-      if (i > 0) subtract_outer<3>(m, l_sub_[i - 1], 0), subtract_outer<3>(m, l_sub_[i - 1], 3);
-      ok = cholesky<3>(m, 0) && cholesky<3>(m, 3);
-      m(0, 3) = m(3, 0) = 0.0;  // no coupling: exact zeros, not rounding
-    } else {
-      if (i > 0) subtract_outer<6>(m, l_sub_[i - 1], 0);  // eq. (5.6)
-      ok = cholesky<6>(m, 0);
+      if (was_coupled) {  // clear the x-y blocks left by a coupled factorisation
+        l_diag_[i].setZero();
+        if (i + 1 < n_) l_sub_[i].setZero();
+      }
+      double prev_x[3] = {0, 0, 0}, prev_y[3] = {0, 0, 0};
+      if (i > 0) {
+        const RotatedWeights q = rotated(stage(i - 1));
+        prev_x[0] = q.zx, prev_x[1] = q.vx, prev_x[2] = q.ax;
+        prev_y[0] = q.zy, prev_y[1] = q.vy, prev_y[2] = q.ay;
+      }
+      if (!factor_axis(i, 0, w.zx, w.vx, w.ax, prev_x) ||
+          !factor_axis(i, 3, w.zy, w.vy, w.ay, prev_y))
+        return false;
+      continue;
     }
-    if (!ok) return false;
+    Matrix6 m = diagonal_block(i);
+    if (i > 0) subtract_outer<6>(m, l_sub_[i - 1], 0);  // eq. (5.6)
+    if (!cholesky<6>(m, 0)) return false;
     l_diag_[i] = m;
     if (i + 1 < n_) {  // L_{i+1,i} = S_{i+1,i} L_ii^-T
       Matrix6 x = subdiagonal_block(i);
-      if (!coupled_[i]) solve_right_transposed<3>(m, x, 0), solve_right_transposed<3>(m, x, 3);
-      else solve_right_transposed<6>(m, x, 0);
+      solve_right_transposed<6>(m, x, 0);
       l_sub_[i] = x;
     }
   }

@@ -55,6 +55,7 @@ class BlockTridiagonalSchur {
 
  private:
   using Blocks = std::vector<Matrix6, Eigen::aligned_allocator<Matrix6>>;
+  bool factor_axis(int i, int o, double p, double v, double a, const double* prev);
   int n_ = 0;
   std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> stages_;
   Blocks l_diag_;  ///< L_ii, lower triangular

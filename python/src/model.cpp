@@ -1,0 +1,419 @@
+// Python bindings of the model layer: Weights, InitialState, PreviewSample, Problem,
+// ProblemLimits, Solution, KktResiduals, compute_kkt_residuals and objective
+// (include/zmpc/model/*; docs/python.md).
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "zmpc/model/kkt.hpp"
+#include "zmpc/model/problem.hpp"
+#include "zmpc/model/solution.hpp"
+
+namespace zmpc::python {
+namespace {
+
+// The per-sample fields of a problem, as arrays: a scalar field (T, h, theta) is (N,), a
+// vector field (zmp_ref, zmp_min, zmp_max) is (N, 2).
+using ScalarField = double PreviewSample::*;
+using VectorField = Vector2 PreviewSample::*;
+
+/// The sample count an input implies: its first dimension when it has the sample axis
+/// (1-D for a scalar field, 2-D for a vector field), else -1 (it is broadcast).
+int implied_samples(const InArray& a, bool vector_field) {
+  return a.ndim() == (vector_field ? 2 : 1) ? static_cast<int>(a.shape(0)) : -1;
+}
+
+void set_scalar(Problem& p, ScalarField f, const InArray& a, const char* name) {
+  const int n = p.size();
+  if (a.ndim() == 0) {
+    for (PreviewSample& q : p.preview) q.*f = *a.data();
+    return;
+  }
+  if (a.ndim() != 1 || a.shape(0) != n)
+    shape_error(name, "(" + std::to_string(n) + ",) or a scalar", a);
+  for (int k = 0; k < n; ++k) p.preview[static_cast<std::size_t>(k)].*f = a.data()[k];
+}
+
+void set_vector(Problem& p, VectorField f, const InArray& a, const char* name) {
+  const int n = p.size();
+  if (a.ndim() == 1 && a.shape(0) == 2) {
+    for (PreviewSample& q : p.preview) q.*f = Vector2(a.data()[0], a.data()[1]);
+    return;
+  }
+  if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != 2)
+    shape_error(name, "(" + std::to_string(n) + ", 2) or (2,)", a);
+  for (int k = 0; k < n; ++k)
+    p.preview[static_cast<std::size_t>(k)].*f = Vector2(a.data()[2 * k], a.data()[2 * k + 1]);
+}
+
+py::array_t<double> get_scalar(const Problem& p, ScalarField f) {
+  py::array_t<double> out(p.size());
+  double* d = out.mutable_data();
+  for (int k = 0; k < p.size(); ++k) d[k] = p.preview[static_cast<std::size_t>(k)].*f;
+  return out;
+}
+
+py::array_t<double> get_vector(const Problem& p, VectorField f) {
+  py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}});
+  double* d = out.mutable_data();
+  for (int k = 0; k < p.size(); ++k) {
+    const Vector2& v = p.preview[static_cast<std::size_t>(k)].*f;
+    d[2 * k] = v.x();
+    d[2 * k + 1] = v.y();
+  }
+  return out;
+}
+
+Problem make_problem(const py::object& T, const py::object& h, const py::object& theta,
+                     const py::object& zmp_ref, const py::object& zmp_min,
+                     const py::object& zmp_max, const Weights& weights,
+                     const InitialState& initial) {
+  struct Input {
+    const char* name;
+    InArray array;
+    bool vector_field;
+  };
+  Input in[] = {{"T", to_array(T, "T"), false},
+                {"h", to_array(h, "h"), false},
+                {"theta", to_array(theta, "theta"), false},
+                {"zmp_ref", to_array(zmp_ref, "zmp_ref"), true},
+                {"zmp_min", to_array(zmp_min, "zmp_min"), true},
+                {"zmp_max", to_array(zmp_max, "zmp_max"), true}};
+  int n = -1;
+  const char* n_from = nullptr;
+  for (const Input& i : in) {
+    const int m = implied_samples(i.array, i.vector_field);
+    if (m < 0) continue;
+    if (n >= 0 && m != n)
+      throw py::value_error(std::string(i.name) + ": " + std::to_string(m) + " samples, but " +
+                            n_from + " has " + std::to_string(n));
+    n = m;
+    n_from = i.name;
+  }
+  if (n < 0)
+    throw py::value_error("cannot tell the number of samples N: give at least one of T, h, "
+                          "theta as an (N,) array or one of zmp_ref, zmp_min, zmp_max as an "
+                          "(N, 2) array");
+  Problem p;
+  p.weights = weights;
+  p.initial = initial;
+  p.preview.resize(static_cast<std::size_t>(n));
+  set_scalar(p, &PreviewSample::T, in[0].array, "T");
+  set_scalar(p, &PreviewSample::h, in[1].array, "h");
+  set_scalar(p, &PreviewSample::theta, in[2].array, "theta");
+  set_vector(p, &PreviewSample::zmp_ref, in[3].array, "zmp_ref");
+  set_vector(p, &PreviewSample::zmp_min, in[4].array, "zmp_min");
+  set_vector(p, &PreviewSample::zmp_max, in[5].array, "zmp_max");
+  return p;
+}
+
+void check_sizes(const Problem& p, const Solution& s) {
+  if (s.size() != p.size() || s.jerk.cols() != p.size() ||
+      s.dynamics_multiplier.cols() != p.size() || s.bound_multiplier.cols() != p.size())
+    throw py::value_error("solution: has " + std::to_string(s.size()) +
+                          " samples, the problem has " + std::to_string(p.size()));
+}
+
+template <int D>
+void def_samples(py::class_<Solution>& c, const char* name,
+                 Eigen::Matrix<double, D, Eigen::Dynamic> Solution::*field, const char* doc) {
+  c.def_property(
+      name, [field](const Solution& s) { return samples_to_numpy<D>(s.*field); },
+      [field, name](Solution& s, const py::object& v) {
+        numpy_to_samples<D>(v, s.size(), name, s.*field);
+      },
+      doc);
+}
+
+/// Columns (rows of the state) r and r + 3 of the state as an (N, 2) array.
+py::array_t<double> state_pair(const Solution& s, int r) {
+  py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}});
+  double* d = out.mutable_data();
+  for (int k = 0; k < s.size(); ++k) {
+    d[2 * k] = s.state(r, k);
+    d[2 * k + 1] = s.state(r + 3, k);
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_model(py::module_& m) {
+  m.attr("GRAVITY") = kGravity;
+
+  py::class_<Weights>(m, "Weights",
+                      "The weights of the objective, eq. (2.1): zmp, velocity, acceleration, "
+                      "jerk.\n\nWeights(zmp=2000, velocity=150, acceleration=0.02, jerk=1).")
+      .def(py::init([](const py::kwargs& kw) {
+             auto w = py::cast(Weights{});
+             set_from_kwargs(w, kw);
+             return w.cast<Weights>();
+           }))
+      .def_readwrite("zmp", &Weights::zmp, "w_zmp > 0, on |z - zref|^2")
+      .def_readwrite("velocity", &Weights::velocity, "w_velocity > 0, on |cdot|^2")
+      .def_readwrite("acceleration", &Weights::acceleration,
+                     "w_acceleration >= 0, on |cddot|^2 (0: the solvers regularise)")
+      .def_readwrite("jerk", &Weights::jerk, "w_jerk > 0, on |u|^2")
+      .def("__repr__", [](py::handle self) {
+        return repr_fields(self, {"zmp", "velocity", "acceleration", "jerk"});
+      });
+
+  py::class_<InitialState>(
+      m, "InitialState",
+      "The state at sample 0 in ZMP form and the height h = c^z / g [s^2] it is measured at."
+      "\n\nInitialState(h=0, zmp=(0, 0), velocity=(0, 0), acceleration=(0, 0)); vectors are "
+      "(2,) arrays (x, y).")
+      .def(py::init([](const py::kwargs& kw) {
+             auto s = py::cast(InitialState{});
+             set_from_kwargs(s, kw);
+             return s.cast<InitialState>();
+           }))
+      .def_static("from_com", &InitialState::from_com, py::arg("h"), py::arg("com"),
+                  py::arg("velocity"), py::arg("acceleration"),
+                  "From the CoM position instead of the ZMP: z = c - h * cddot (eq. 1.1).")
+      .def_readwrite("h", &InitialState::h, "h_0 = c^z_0 / g [s^2]")
+      .def_readwrite("zmp", &InitialState::zmp, "z_0, (2,) [m]")
+      .def_readwrite("velocity", &InitialState::velocity, "cdot_0, (2,) [m/s]")
+      .def_readwrite("acceleration", &InitialState::acceleration, "cddot_0, (2,) [m/s^2]")
+      .def("com", &InitialState::com, "c_0 = z_0 + h_0 cddot_0, (2,)")
+      .def("stacked", &InitialState::stacked,
+           "The 6-vector (z_x, cd_x, cdd_x, z_y, cd_y, cdd_y).")
+      .def("__repr__", [](py::handle self) {
+        return repr_fields(self, {"h", "zmp", "velocity", "acceleration"});
+      });
+
+  py::class_<PreviewSample>(
+      m, "PreviewSample",
+      "Sample k of a preview window: T (length of the interval ending here), h, theta, "
+      "zmp_ref, and the bounds zmp_min <= R(theta)^T z <= zmp_max ((2,) each; -inf/+inf: "
+      "unbounded).")
+      .def(py::init([](const py::kwargs& kw) {
+             auto s = py::cast(PreviewSample{});
+             set_from_kwargs(s, kw);
+             return s.cast<PreviewSample>();
+           }))
+      .def_readwrite("T", &PreviewSample::T)
+      .def_readwrite("h", &PreviewSample::h)
+      .def_readwrite("theta", &PreviewSample::theta)
+      .def_readwrite("zmp_ref", &PreviewSample::zmp_ref)
+      .def_readwrite("zmp_min", &PreviewSample::zmp_min)
+      .def_readwrite("zmp_max", &PreviewSample::zmp_max)
+      .def("__repr__", [](py::handle self) {
+        return repr_fields(self, {"T", "h", "theta", "zmp_ref", "zmp_min", "zmp_max"});
+      });
+
+  py::class_<ProblemLimits>(m, "ProblemLimits",
+                            "The limits that validate() enforces besides finiteness and signs.")
+      .def(py::init([](const py::kwargs& kw) {
+             auto s = py::cast(ProblemLimits{});
+             set_from_kwargs(s, kw);
+             return s.cast<ProblemLimits>();
+           }))
+      .def_readwrite("max_samples", &ProblemLimits::max_samples)
+      .def_readwrite("min_T", &ProblemLimits::min_T)
+      .def_readwrite("max_T", &ProblemLimits::max_T)
+      .def_readwrite("min_h", &ProblemLimits::min_h)
+      .def_readwrite("max_h", &ProblemLimits::max_h)
+      .def_readwrite("min_relative_b1", &ProblemLimits::min_relative_b1)
+      .def_readwrite("max_abs_coordinate", &ProblemLimits::max_abs_coordinate)
+      .def_readwrite("max_weight", &ProblemLimits::max_weight);
+
+  py::class_<Problem>(m, "Problem", R"doc(
+One preview window of the walking QP (docs/formulation.md, Sec. 2).
+
+Problem(T, h, theta, zmp_ref, zmp_min, zmp_max, weights=Weights(), initial=InitialState())
+
+Samples k = 1..N are rows k-1 of the arrays:
+  T        (N,)   length of the interval from sample k-1 to k [s]
+  h        (N,)   c^z / g at sample k [s^2]
+  theta    (N,)   angle of the support rectangle [rad]
+  zmp_ref  (N, 2) reference ZMP, world frame [m]
+  zmp_min  (N, 2) lower bounds on R(theta)^T z (-inf: unbounded)
+  zmp_max  (N, 2) upper bounds on R(theta)^T z (+inf: unbounded)
+A scalar T, h or theta, or a (2,) zmp_* array, is used for every sample; N comes from the
+other arguments. Construction checks shapes only; validate() checks the values (the
+solvers report a bad problem as status invalid_problem).)doc")
+      .def(py::init<>(), "An empty problem (N = 0).")
+      .def(py::init(&make_problem), py::arg("T"), py::arg("h"), py::arg("theta"),
+           py::arg("zmp_ref"), py::arg("zmp_min"), py::arg("zmp_max"),
+           py::arg("weights") = Weights{}, py::arg("initial") = InitialState{})
+      .def_readwrite("weights", &Problem::weights)
+      .def_readwrite("initial", &Problem::initial, "The state at sample 0 (InitialState).")
+      .def_property_readonly("samples", &Problem::size, "N")
+      .def("__len__", &Problem::size)
+      .def_property(
+          "T", [](const Problem& p) { return get_scalar(p, &PreviewSample::T); },
+          [](Problem& p, const py::object& v) {
+            set_scalar(p, &PreviewSample::T, to_array(v, "T"), "T");
+          },
+          "(N,) sample lengths [s]")
+      .def_property(
+          "h", [](const Problem& p) { return get_scalar(p, &PreviewSample::h); },
+          [](Problem& p, const py::object& v) {
+            set_scalar(p, &PreviewSample::h, to_array(v, "h"), "h");
+          },
+          "(N,) c^z / g at each sample [s^2]")
+      .def_property(
+          "theta", [](const Problem& p) { return get_scalar(p, &PreviewSample::theta); },
+          [](Problem& p, const py::object& v) {
+            set_scalar(p, &PreviewSample::theta, to_array(v, "theta"), "theta");
+          },
+          "(N,) support rectangle angles [rad]")
+      .def_property(
+          "zmp_ref", [](const Problem& p) { return get_vector(p, &PreviewSample::zmp_ref); },
+          [](Problem& p, const py::object& v) {
+            set_vector(p, &PreviewSample::zmp_ref, to_array(v, "zmp_ref"), "zmp_ref");
+          },
+          "(N, 2) reference ZMP [m]")
+      .def_property(
+          "zmp_min", [](const Problem& p) { return get_vector(p, &PreviewSample::zmp_min); },
+          [](Problem& p, const py::object& v) {
+            set_vector(p, &PreviewSample::zmp_min, to_array(v, "zmp_min"), "zmp_min");
+          },
+          "(N, 2) lower bounds on R(theta)^T z [m]")
+      .def_property(
+          "zmp_max", [](const Problem& p) { return get_vector(p, &PreviewSample::zmp_max); },
+          [](Problem& p, const py::object& v) {
+            set_vector(p, &PreviewSample::zmp_max, to_array(v, "zmp_max"), "zmp_max");
+          },
+          "(N, 2) upper bounds on R(theta)^T z [m]")
+      .def_readwrite("preview", &Problem::preview,
+                     "The samples as a list of PreviewSample (a copy; assign a list to "
+                     "replace them, which may change N).")
+      .def(
+          "check",
+          [](const Problem& p, const ProblemLimits& limits) -> py::object {
+            const ProblemError e = check_problem(p, limits);
+            if (e.ok) return py::none();
+            return py::str(e.message);
+          },
+          py::arg("limits") = ProblemLimits{},
+          "None if the problem is valid, else the one-line message validate() raises.")
+      .def(
+          "validate", [](const Problem& p, const ProblemLimits& limits) { validate(p, limits); },
+          py::arg("limits") = ProblemLimits{},
+          "Raises ValueError with a one-line message naming the field, the sample index and "
+          "the value, e.g. 'preview[12].T = -0.01: must lie in [min_T, max_T] seconds'.")
+      .def("__copy__", [](const Problem& p) { return Problem(p); })
+      .def("__deepcopy__", [](const Problem& p, const py::dict&) { return Problem(p); })
+      .def("copy", [](const Problem& p) { return Problem(p); })
+      .def("__repr__", [](const Problem& p) {
+        return "<zmpc.Problem with " + std::to_string(p.size()) + " samples>";
+      });
+
+  py::class_<Solution> solution(m, "Solution", R"doc(
+A primal-dual solution of the walking QP, in the world frame.
+
+Solution(n=0): n samples, all zero. Row k-1 of each array belongs to sample k:
+  jerk                (N, 2) u_{k-1}, applied from sample k-1 to k (row 0: u_0)
+  state               (N, 6) x_k = (z_x, cd_x, cdd_x, z_y, cd_y, cdd_y)
+  zmp, velocity, acceleration  (N, 2) the parts of state (read-only)
+  dynamics_multiplier (N, 6) lambda_k of the dynamics, eq. (2.4)
+  bound_multiplier    (N, 2) mu_k: > 0 lower bound active, < 0 upper, 0 neither
+com(problem) gives the (N, 2) CoM c = z + h cddot. Arrays are copies; assigning one
+(same N) writes it back.)doc");
+  solution
+      .def(py::init([](int n) {
+             if (n < 0) throw py::value_error("n = " + std::to_string(n) + ": must be >= 0");
+             Solution s;
+             s.resize(n);
+             return s;
+           }),
+           py::arg("n") = 0)
+      .def_property_readonly("samples", &Solution::size, "N")
+      .def("__len__", &Solution::size)
+      .def_property_readonly(
+          "zmp", [](const Solution& s) { return state_pair(s, 0); }, "(N, 2) ZMP [m]")
+      .def_property_readonly(
+          "velocity", [](const Solution& s) { return state_pair(s, 1); },
+          "(N, 2) CoM velocity [m/s]")
+      .def_property_readonly(
+          "acceleration", [](const Solution& s) { return state_pair(s, 2); },
+          "(N, 2) CoM acceleration [m/s^2]")
+      .def(
+          "com",
+          [](const Solution& s, const Problem& p) {
+            if (s.size() != p.size())
+              throw py::value_error("problem: has " + std::to_string(p.size()) +
+                                    " samples, the solution has " + std::to_string(s.size()));
+            py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}});
+            double* d = out.mutable_data();
+            for (int k = 1; k <= s.size(); ++k) {
+              const Vector2 c = s.com(p, k);
+              d[2 * (k - 1)] = c.x();
+              d[2 * (k - 1) + 1] = c.y();
+            }
+            return out;
+          },
+          py::arg("problem"), "(N, 2) CoM c_k = z_k + h_k cddot_k (eq. 1.2) [m]")
+      .def("copy", [](const Solution& s) { return Solution(s); })
+      .def("__copy__", [](const Solution& s) { return Solution(s); })
+      .def("__deepcopy__", [](const Solution& s, const py::dict&) { return Solution(s); })
+      .def("__repr__", [](const Solution& s) {
+        return "<zmpc.Solution with " + std::to_string(s.size()) + " samples>";
+      });
+  {
+    py::class_<Solution>& c = solution;
+    def_samples<2>(c, "jerk", &Solution::jerk, "(N, 2) jerk u_{k-1} [m/s^3]");
+    def_samples<6>(c, "state", &Solution::state,
+                   "(N, 6) state x_k = (z_x, cd_x, cdd_x, z_y, cd_y, cdd_y)");
+    def_samples<6>(c, "dynamics_multiplier", &Solution::dynamics_multiplier,
+                   "(N, 6) multipliers lambda_k of the dynamics, eq. (2.4)");
+    def_samples<2>(c, "bound_multiplier", &Solution::bound_multiplier,
+                   "(N, 2) multipliers mu_k of the ZMP bounds (> 0 lower, < 0 upper)");
+  }
+
+  py::class_<KktResiduals>(m, "KktResiduals",
+                           "KKT residuals recomputed from the problem data (infinity norms; "
+                           "docs/formulation.md, Sec. 2.4).")
+      .def(py::init<>())
+      .def_readonly("stationarity", &KktResiduals::stationarity)
+      .def_readonly("dynamics", &KktResiduals::dynamics)
+      .def_readonly("bound_violation", &KktResiduals::bound_violation, "[m]")
+      .def_readonly("complementarity", &KktResiduals::complementarity)
+      .def_readonly("stationarity_relative", &KktResiduals::stationarity_relative)
+      .def_readonly("dynamics_relative", &KktResiduals::dynamics_relative)
+      .def_readonly("complementarity_relative", &KktResiduals::complementarity_relative)
+      .def("max_relative", &KktResiduals::max_relative,
+           "The largest relative residual and the bound violation.")
+      .def("as_dict",
+           [](const KktResiduals& r) {
+             py::dict d;
+             d["stationarity"] = r.stationarity;
+             d["dynamics"] = r.dynamics;
+             d["bound_violation"] = r.bound_violation;
+             d["complementarity"] = r.complementarity;
+             d["stationarity_relative"] = r.stationarity_relative;
+             d["dynamics_relative"] = r.dynamics_relative;
+             d["complementarity_relative"] = r.complementarity_relative;
+             d["max_relative"] = r.max_relative();
+             return d;
+           })
+      .def("__repr__", [](py::handle self) {
+        return repr_fields(self, {"stationarity_relative", "dynamics_relative",
+                                  "bound_violation", "complementarity_relative"});
+      });
+
+  m.def(
+      "compute_kkt_residuals",
+      [](const Problem& p, const Solution& s, const py::object& weights) {
+        check_sizes(p, s);
+        return weights.is_none() ? compute_kkt_residuals(p, s)
+                                 : compute_kkt_residuals(p, s, weights.cast<Weights>());
+      },
+      py::arg("problem"), py::arg("solution"), py::arg("weights") = py::none(),
+      "The KKT residuals of any solution of any problem, from the problem data alone "
+      "(with other weights than problem.weights if given). ValueError if the sizes differ.");
+  m.def(
+      "objective",
+      [](const Problem& p, const Solution& s) {
+        check_sizes(p, s);
+        return objective(p, s);
+      },
+      py::arg("problem"), py::arg("solution"),
+      "The objective f of eq. (2.1), constant term included.");
+}
+
+}  // namespace zmpc::python

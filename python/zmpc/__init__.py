@@ -1,0 +1,96 @@
+"""zmpc: sparse MPC walking motion generation (Dimitrov, Sherikov, Wieber 2011).
+
+The C++ library with numpy arrays in and out (docs/python.md):
+
+    import zmpc
+    problem = zmpc.Problem.read("examples/problems/straight_walk.json")
+    solver = zmpc.ActiveSetSolver(problem.samples)
+    status = solver.solve(problem)              # zmpc.SolveStatus.solved
+    zmp = solver.solution.zmp                   # (N, 2)
+    zmpc.compute_kkt_residuals(problem, solver.solution).max_relative()
+
+    zmpc.solve(json.load(open("walk.json")))    # the dict `zmpc solve walk.json` prints
+
+    from zmpc import walking
+    walk = walking.simulate(walking.load_scenario("examples/straight.yaml"))
+    walk["trajectory"]["com_x"], walk["summary"]["solved"]
+
+Bad input raises ValueError with the C++ one-line message naming the field, the sample
+index and the value. Solvers and the simulation release the GIL while they run.
+"""
+
+import json as _json
+
+from . import _zmpc
+from ._zmpc import (  # noqa: F401  (re-exported)
+    GRAVITY,
+    HAVE_BENCH,
+    HAVE_INTERIOR_POINT,
+    MAX_JSON_BYTES,
+    ActiveSet,
+    ActiveSetSettings,
+    ActiveSetSolver,
+    BoundState,
+    DenseInfo,
+    DenseSettings,
+    DenseSolver,
+    InitialState,
+    KktResiduals,
+    PreviewSample,
+    Problem,
+    ProblemLimits,
+    Solution,
+    SolveInfo,
+    SolveStatus,
+    Weights,
+    compute_kkt_residuals,
+    objective,
+    problem_from_json,
+    problem_to_json,
+    read_problem_file,
+    solution_to_json,
+    to_string,
+)
+
+if HAVE_INTERIOR_POINT:
+    from ._zmpc import (  # noqa: F401
+        InteriorPointSettings,
+        InteriorPointSolver,
+    )
+
+__version__ = getattr(_zmpc, "__version__", "unknown")
+
+from . import walking  # noqa: E402,F401
+
+
+def solve_json(problem, solver="as", mode=None, max_iterations=None, indent=2):
+    """The JSON text that `zmpc solve` prints for `problem` (see solve())."""
+    return _zmpc._solve_json(problem, solver, mode, max_iterations, indent)
+
+
+def solve(problem, solver="as", mode=None, max_iterations=None):
+    """Solve one walking QP exactly as `zmpc solve` does and return the dict it prints.
+
+    problem: the JSON problem of `zmpc solve` as a dict (json.load) or a JSON string, or a
+        zmpc.Problem, or an os.PathLike naming a problem file. A dict or string is read
+        strictly (docs/io.md): ValueError with the reader's message otherwise.
+    solver: "as" (ActiveSetSolver, default settings, cold start) or "dense"
+        (DenseSolver), the names of `zmpc solve --solver`.
+    mode: for "as", "exact" (default) or "approximate" (--mode).
+    max_iterations: the iteration limit (--max-iterations), for "as".
+
+    Returns {"status", "solver", "objective", "iterations", "added", "removed",
+    "active_set_size", "kkt": {...}, "time_us", ["message",] "samples": [{"jerk", "zmp",
+    "com", "velocity", "acceleration"}, ...]}, built by the same C++ writer as the CLI's
+    output. A solve that does not reach status "solved" still returns its dict (the CLI
+    exits 1 then); check result["status"].
+    """
+    return _json.loads(solve_json(problem, solver, mode, max_iterations, indent=-1))
+
+
+def available_solvers():
+    """The solver names solve() accepts."""
+    return _zmpc._available_solvers().split(", ")
+
+
+__all__ = [name for name in dir() if not name.startswith("_")]

@@ -324,7 +324,12 @@ SolveStatus ActiveSetSolver::Workspace::run() {
         const BoundState b = working.at(k, a);
         if (b == BoundState::free) continue;
         const double mu = multiplier(k, a);
-        const double scale = std::max(1.0, w_zmp * std::abs(cbar(component(a), k - 1) - ref(a, k - 1)));
+        // mu sums w (z - zref) and terms of lambda_k, lambda_{k+1} (eq. 5.8): its rounding
+        // scales with their magnitudes, so the tolerance does too (eq. 6.2).
+        double lambda_scale = lambda.col(k - 1).cwiseAbs().maxCoeff();
+        if (k < n) lambda_scale = std::max(lambda_scale, lambda.col(k).cwiseAbs().maxCoeff());
+        const double scale = std::max(
+            {1.0, w_zmp * std::abs(cbar(component(a), k - 1) - ref(a, k - 1)), lambda_scale});
         // Lower bound: mu >= 0 required; upper: mu <= 0.
         const double wrong = (b == BoundState::lower ? -mu : mu) / scale;
         if (wrong > settings.multiplier_tolerance && wrong > worst) worst = wrong, drop_k = k, drop_a = a;

@@ -86,7 +86,7 @@ struct ProblemLimits {
   double min_T = 1e-5, max_T = 10.0;      ///< [s]
   double min_h = 1e-5, max_h = 10.0;      ///< [s^2] (c^z / g)
   /// |T^3/6 - h T| must exceed this times max(T^3/6, h T): the ZMP must be controllable
-  /// within one sample (Sec. V-A, eq. 4.1), else the jerk to reach it is unbounded.
+  /// within one sample (paper Sec. V-A; docs/formulation.md eq. 4.1), else the jerk to reach it is unbounded.
   double min_relative_b1 = 1e-6;
   double max_abs_coordinate = 1e6;        ///< |zmp|, |velocity|, ... and finite bounds
   double max_weight = 1e12;

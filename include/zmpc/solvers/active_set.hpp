@@ -1,7 +1,7 @@
 #pragma once
 // The exact primal active-set method on the sparse QP (paper Sec. V-D, Algorithm 1), with
 // the multiplier check and constraint removal that make it exact, and hot start.
-// docs/formulation.md, Sec. 4 and 5.
+// docs/formulation.md, Sec. 4-6.
 
 #include <memory>
 
@@ -18,7 +18,8 @@ struct ActiveSetSettings {
   enum class Mode { exact, approximate };
   Mode mode = Mode::exact;
   int max_iterations = 1000;          ///< bound on EQP solves per QP (each adds or removes one)
-  /// A multiplier counts as wrong-signed below -multiplier_tolerance * max(1, |grad|).
+  /// A multiplier counts as wrong-signed below -multiplier_tolerance times the magnitude of
+  /// the terms it sums: max(1, w_zmp |zbar - zbar_ref|, |lambda_k|, |lambda_{k+1}|).
   double multiplier_tolerance = 1e-9;
   /// Step components smaller than this (absolute) never block.
   double step_tolerance = 1e-13;

@@ -34,6 +34,8 @@ class CommandFailure : public std::runtime_error {
 void add_solve_command(CLI::App& app);
 /// `zmpc walk SCENARIO.yaml --out DIR [--no-plots]` (docs/walking.md); exit 3 if it fell
 void add_walk_command(CLI::App& app);
+/// `zmpc bench [--quick] [--out DIR] [--repeat R]` (docs/bench.md)
+void add_bench_command(CLI::App& app);
 // Further commands add one declaration here and one call in main.cpp.
 
 }  // namespace zmpc::cli

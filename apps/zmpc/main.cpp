@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cli::add_solve_command(app);
   cli::add_walk_command(app);
+  cli::add_bench_command(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,24 @@
+#pragma once
+// The outputs of `zmpc bench` (docs/bench.md, Sec. 5): bench.json, the printed table, and
+// the plotting script tools/plot_bench.py.
+
+#include <string>
+
+#include "zmpc/bench/runner.hpp"
+
+namespace zmpc::bench {
+
+/// bench.json's text (the schema: docs/bench.md, Sec. 5).
+std::string bench_json(const BenchResult& result);
+/// The printed tables.
+std::string bench_table(const BenchResult& result);
+/// Writes DIR/bench.json (created if missing) as bench.json.partial, renamed when complete;
+/// returns its path. Throws std::runtime_error when it cannot be written.
+std::string write_bench_json(const BenchResult& result, const std::string& directory);
+
+/// tools/plot_bench.py: `explicit_path` if given, else $ZMPC_BENCH_PLOT_SCRIPT, else
+/// <executable dir>/../share/zmpc/plot_bench.py, else the installed path, else the source
+/// tree's; "" when none exists (as walking::find_plot_script).
+std::string find_bench_plot_script(const std::string& explicit_path = "");
+
+}  // namespace zmpc::bench

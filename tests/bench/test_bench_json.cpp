@@ -1,0 +1,119 @@
+// bench.json of a small run: the documented fields (docs/bench.md, Sec. 5) with consistent
+// values, one figure per solver, N and scenario, and the printed table.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <tuple>
+
+#include "zmpc/bench/report.hpp"
+#include "zmpc/bench/runner.hpp"
+
+namespace zmpc::bench {
+namespace {
+
+using nlohmann::json;
+
+const BenchResult& small_run() {
+  static const BenchResult r = [] {
+    BenchOptions o;
+    o.quick = true;
+    o.repeats = 1;
+    o.steps = 1;
+    o.sizes = {10, 25, 75};
+    return run_bench(o);
+  }();
+  return r;
+}
+
+void expect_keys(const json& j, const std::vector<std::string>& keys, const std::string& where) {
+  for (const std::string& k : keys) EXPECT_TRUE(j.contains(k)) << where << " lacks " << k;
+}
+
+TEST(BenchJson, HasTheDocumentedFields) {
+  const json j = json::parse(bench_json(small_run()));
+  expect_keys(j, {"format", "zmpc_version", "quick", "repeats", "steps", "elapsed_s", "machine",
+                  "timing", "solvers", "sequences", "figures", "walk", "sweep", "crossovers",
+                  "scenarios", "aims"},
+              "bench.json");
+  EXPECT_EQ(j["format"], "zmpc-bench/1");
+  const json& m = j["machine"];
+  expect_keys(m, {"cpu", "cpu_mhz", "cores", "load_average_start", "load_average_end",
+                  "compiler", "started_utc"},
+              "machine");
+  EXPECT_FALSE(m["cpu"].get<std::string>().empty());
+  EXPECT_GE(m["cores"].get<int>(), 1);
+  EXPECT_EQ(m["load_average_start"].size(), 3u);
+  EXPECT_EQ(m["load_average_end"].size(), 3u);
+
+  std::set<std::string> names;
+  for (const json& s : j["solvers"]) names.insert(s["name"].get<std::string>());
+  EXPECT_EQ(names.size(), solver_table().size());
+
+  std::set<std::tuple<std::string, int, std::string>> seen;
+  for (const json& f : j["figures"]) {
+    expect_keys(f, {"solver", "N", "scenario", "qps", "passes", "median_us", "p90_us", "max_us",
+                    "min_us", "mean_us", "best_median_us", "cpu_median_us", "pass_median_min_us",
+                    "pass_median_max_us", "iterations", "iterations_max", "active_set",
+                    "active_set_max", "form_median_us", "qp_median_us", "failures", "accuracy",
+                    "agrees", "objective_error_max_abs", "com_difference_max_m"},
+                "figure");
+    const std::string solver = f["solver"];
+    EXPECT_TRUE(seen.insert({solver, f["N"].get<int>(), f["scenario"]}).second)
+        << "duplicate figure " << solver;
+    EXPECT_LE(f["min_us"].get<double>(), f["median_us"].get<double>());
+    EXPECT_LE(f["median_us"].get<double>(), f["p90_us"].get<double>());
+    EXPECT_LE(f["p90_us"].get<double>(), f["max_us"].get<double>());
+    // An active-set solve takes at least one EQP; a Goldfarb-Idnani solve may take no step
+    // (when the unconstrained optimum is feasible).
+    EXPECT_GE(f["iterations"].get<double>(), solver == "dense" ? 0.0 : 1.0) << solver;
+    EXPECT_TRUE(f["agrees"].get<bool>()) << solver;
+    EXPECT_EQ(f["failures"].get<int>(), 0) << solver;
+    EXPECT_EQ(f["form_median_us"].is_number(), solver == "dense");
+    if (f["accuracy"] == "exact") {
+      EXPECT_LE(f["objective_error_max_abs"].get<double>(), 1e-9);
+    }
+  }
+  // Every solver at every size of the sweep, and in every scenario at N = 75.
+  for (const std::string& s : names) {
+    for (int n : {10, 25, 75}) EXPECT_TRUE(seen.count({s, n, "uniform"})) << s << " " << n;
+    for (const char* sc : {"nonuniform_T", "varying_h", "nonuniform_T+varying_h"})
+      EXPECT_TRUE(seen.count({s, 75, sc})) << s << " " << sc;
+  }
+
+  const json& w = j["walk"];
+  EXPECT_EQ(w["N"], 75);
+  const std::size_t qps = w["t_s"].size();
+  EXPECT_EQ(qps, 35u);
+  EXPECT_EQ(w["active_set_exact"].size(), qps);
+  for (const std::string& s : names) {
+    ASSERT_TRUE(w["solvers"].contains(s)) << s;
+    EXPECT_EQ(w["solvers"][s]["time_us"].size(), qps);
+    EXPECT_EQ(w["solvers"][s]["active_set"].size(), qps);
+  }
+  EXPECT_TRUE(w["solvers"]["dense"].contains("form_us"));
+  EXPECT_EQ(j["sweep"]["sizes"], json({10, 25, 75}));
+  EXPECT_EQ(j["sweep"]["slopes"].size(), names.size());
+  for (const json& c : j["crossovers"]) expect_keys(c, {"sparse", "dense", "method", "N"}, "crossover");
+  EXPECT_EQ(j["scenarios"].size(), 4u);
+}
+
+TEST(BenchJson, TableAndFile) {
+  const std::string table = bench_table(small_run());
+  for (const char* s : {"The paper's walk", "Scaling", "Sec. IV", "as-hot", "dense", "load average"})
+    EXPECT_NE(table.find(s), std::string::npos) << s;
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "zmpc_bench_json";
+  std::filesystem::remove_all(dir);
+  const std::string path = write_bench_json(small_run(), dir.string());
+  EXPECT_FALSE(std::filesystem::exists(dir / "bench.json.partial"));
+  std::ifstream in(path);
+  const json j = json::parse(in);
+  EXPECT_EQ(j["figures"].size(), json::parse(bench_json(small_run()))["figures"].size());
+}
+
+}  // namespace
+}  // namespace zmpc::bench

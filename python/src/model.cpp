@@ -3,6 +3,7 @@
 // (include/zmpc/model/*; docs/python.md).
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -398,10 +399,9 @@ com(problem) gives the (N, 2) CoM c = z + h cddot. Arrays are copies; assigning 
 
   m.def(
       "compute_kkt_residuals",
-      [](const Problem& p, const Solution& s, const py::object& weights) {
+      [](const Problem& p, const Solution& s, const std::optional<Weights>& weights) {
         check_sizes(p, s);
-        return weights.is_none() ? compute_kkt_residuals(p, s)
-                                 : compute_kkt_residuals(p, s, weights.cast<Weights>());
+        return weights ? compute_kkt_residuals(p, s, *weights) : compute_kkt_residuals(p, s);
       },
       py::arg("problem"), py::arg("solution"), py::arg("weights") = py::none(),
       "The KKT residuals of any solution of any problem, from the problem data alone "

@@ -191,7 +191,13 @@ problem is status invalid_problem with info.message, never an exception.)doc");
             const ActiveSet guess = to_active_set(active_set, "active_set");
             Solution previous;
             const bool have_previous = !previous_solution.is_none();
-            if (have_previous) previous = previous_solution.cast<Solution>();
+            if (have_previous) {
+              if (!py::isinstance<Solution>(previous_solution))
+                throw py::type_error("previous_solution: expected a zmpc.Solution or None, got " +
+                                     std::string(py::str(
+                                         previous_solution.get_type().attr("__name__"))));
+              previous = previous_solution.cast<Solution>();
+            }
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(s.mutex);
             return s.solver.solve(problem, guess, have_previous ? &previous : nullptr);

@@ -68,9 +68,14 @@ def test_setters_check_the_shape():
         zmpc.Problem([0.02] * 3, 0.08, 0.0, [0, 0], np.zeros((4, 2)), [1, 1])
     with pytest.raises(ValueError, match="cannot tell the number of samples"):
         zmpc.Problem(0.02, 0.08, 0.0, [0, 0], [-1, -1], [1, 1])
-    # Writing through nested objects changes the problem.
+    # Writing through nested objects changes the problem; their vectors are read-only
+    # views (assign a whole vector instead).
     p.weights.zmp = 123.0
     assert p.weights.zmp == 123.0
+    with pytest.raises(ValueError, match="read-only"):
+        p.initial.zmp[0] = 1.0
+    p.initial.zmp = [1.0, 2.0]
+    np.testing.assert_array_equal(p.initial.zmp, [1.0, 2.0])
     # Arrays are copies: changing one leaves the problem alone.
     a = p.zmp_ref
     a[:] = 99.0
@@ -202,6 +207,15 @@ def test_kkt_residuals_and_objective_from_python_data():
     r = zmpc.compute_kkt_residuals(p, s)
     assert math.isclose(r.dynamics, 1e-3, rel_tol=1e-9)
     assert set(r.as_dict()) >= {"stationarity", "dynamics", "max_relative"}
+    # Other weights than the problem's: the optimum of the problem is not stationary for
+    # them.
+    q = straight_walk(30)
+    solver = zmpc.ActiveSetSolver(30)
+    assert solver.solve(q) == zmpc.SolveStatus.solved
+    same = zmpc.compute_kkt_residuals(q, solver.solution, q.weights)
+    assert same.stationarity == zmpc.compute_kkt_residuals(q, solver.solution).stationarity
+    other = zmpc.compute_kkt_residuals(q, solver.solution, zmpc.Weights(zmp=1.0))
+    assert other.stationarity_relative > 1e-3 > same.stationarity_relative
     with pytest.raises(ValueError, match="solution: has 3 samples, the problem has 10"):
         zmpc.compute_kkt_residuals(p, zmpc.Solution(3))
     with pytest.raises(ValueError):

@@ -163,6 +163,8 @@ def test_bad_input_is_a_status_with_a_message():
         zmpc.DenseSolver(5, zmpc.DenseSettings(max_iterations=0))
     with pytest.raises(TypeError, match="unexpected keyword argument 'max_iteration'"):
         zmpc.ActiveSetSettings(max_iteration=5)
+    with pytest.raises(TypeError, match="^previous_solution: expected a zmpc.Solution"):
+        zmpc.ActiveSetSolver(5).solve(p, zmpc.ActiveSet(5), np.zeros((5, 6)))
 
 
 def test_deterministic_results():

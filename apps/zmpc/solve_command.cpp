@@ -13,6 +13,7 @@
 #include "zmpc/io/problem_json.hpp"
 #include "zmpc/solvers/active_set.hpp"
 #include "zmpc/solvers/dense.hpp"
+#include "zmpc/solvers/interior_point.hpp"
 
 namespace zmpc::cli {
 namespace {
@@ -53,6 +54,17 @@ void run_dense(const Problem& problem, const SolveOptions&, SolverRun& run) {
   run.message = run.info.message != nullptr ? run.info.message : "";
 }
 
+void run_interior_point(const Problem& problem, const SolveOptions& options, SolverRun& run) {
+  InteriorPointSettings settings;  // defaults (primal-dual, tight), cold start
+  if (options.mode == "barrier") settings.method = InteriorPointSettings::Method::barrier;
+  if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
+  InteriorPointSolver solver(problem.size(), settings);
+  solver.solve(problem);
+  run.solution = solver.solution();
+  run.info = solver.info();
+  run.message = run.info.message != nullptr ? run.info.message : "";
+}
+
 using SolveFunction = void (*)(const Problem&, const SolveOptions&, SolverRun&);
 
 /// The solvers, one line each; solve == nullptr: named but not written yet.
@@ -67,7 +79,8 @@ struct SolverEntry {
 constexpr SolverEntry kSolvers[] = {
     {"as", "exact primal active set (ActiveSetSolver), the default", run_active_set,
      "exact, approximate", true},
-    {"ip", "interior point", nullptr, nullptr, true},
+    {"ip", "interior point (InteriorPointSolver)", run_interior_point, "primal-dual, barrier",
+     true},
     {"dense", "dense condensed formulation, Goldfarb-Idnani (the paper's baseline)", run_dense,
      nullptr, false},
 };
@@ -158,10 +171,11 @@ void add_solve_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("-o,--output", options->output,
                   "Write the solution here (atomically, via FILE.tmp) instead of stdout");
-  cmd->add_option("--solver", options->solver, "Solver: as (default); later ip, dense")
+  cmd->add_option("--solver", options->solver, "Solver: as (default), ip, dense")
       ->capture_default_str();
   cmd->add_option("--mode", options->mode,
-                  "Active-set mode: exact (default) or approximate (the paper's Algorithm 1)");
+                  "Active-set mode: exact (default) or approximate (the paper's Algorithm 1); "
+                  "interior-point mode: primal-dual (default) or barrier (the paper's)");
   cmd->add_option("--max-iterations", options->max_iterations,
                   "Iteration limit (default: the solver's); a solve that reaches it exits 1")
       ->check(CLI::Range(1, 1000000000));

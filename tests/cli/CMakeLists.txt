@@ -61,8 +61,8 @@ zmpc_cli_test(missing_file 2 [[^zmpc: .*/no_such_file\.json: cannot open: No suc
               solve ${data}/no_such_file.json)
 zmpc_cli_test(directory 2 [[^zmpc: .*/data: cannot read: Is a directory$]] solve ${data})
 # Bad usage: exit 2, one line.
-zmpc_cli_test(solver_ip 2 [[^zmpc: --solver ip: .* not available yet \(available: as[^)]*\)$]]
-              solve --solver ip ${data}/good.json)
+zmpc_cli_test(mode_unknown_ip 2 [[^zmpc: --mode exact: unknown mode of --solver ip \(available: primal-dual, barrier\)$]]
+              solve --solver ip --mode exact ${data}/good.json)
 zmpc_cli_test(solver_unknown 2 [[^zmpc: --solver qp: unknown solver \(available: as, [^)]*dense[^)]*\)$]]
               solve --solver qp ${data}/good.json)
 zmpc_cli_test(mode_unknown 2 [[^zmpc: --mode fast: unknown mode of --solver as \(available: exact, approximate\)$]]
@@ -84,6 +84,9 @@ zmpc_cli_test(straight_walk_approximate 0 "" solve --mode approximate
               ${problems}/straight_walk.json)
 zmpc_cli_test(turning_walk 0 "" solve --compact ${problems}/turning_walk.json)
 zmpc_cli_test(straight_walk_dense 0 "" solve --solver dense ${problems}/straight_walk.json)
+zmpc_cli_test(straight_walk_ip 0 "" solve --solver ip ${problems}/straight_walk.json)
+zmpc_cli_test(turning_walk_ip_barrier 0 "" solve --solver ip --mode barrier
+              ${problems}/turning_walk.json)
 add_test(NAME cli.version COMMAND ${check} --exit 0 --stdout "^zmpc ${PROJECT_VERSION}$"
          -- ${zmpc} --version)
 add_test(NAME cli.stdin COMMAND ${check} --exit 0 --stdin ${data}/good.json
@@ -97,7 +100,9 @@ target_link_libraries(check_solution PRIVATE zmpc::zmpc nlohmann_json::nlohmann_
 foreach(case good:${data}/good.json com_form:${data}/com_form.json
         straight_walk:${problems}/straight_walk.json turning_walk:${problems}/turning_walk.json
         straight_walk_approximate:${problems}/straight_walk.json
-        straight_walk_dense:${problems}/straight_walk.json)
+        straight_walk_dense:${problems}/straight_walk.json
+        straight_walk_ip:${problems}/straight_walk.json
+        turning_walk_ip_barrier:${problems}/turning_walk.json)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 name)
   list(GET parts 1 problem)

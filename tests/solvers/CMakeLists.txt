@@ -1,5 +1,6 @@
 zmpc_add_test(test_schur test_schur.cpp)
 zmpc_add_test(test_active_set test_active_set.cpp)
+zmpc_add_test(test_interior_point test_interior_point.cpp)
 # A separate executable: it replaces the global operator new to count allocations.
 zmpc_add_test(test_no_allocation test_no_allocation.cpp)
 zmpc_add_test(test_dense test_dense.cpp)

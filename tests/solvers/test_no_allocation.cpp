@@ -8,6 +8,7 @@
 
 #include "random_problem.hpp"
 #include "zmpc/solvers/active_set.hpp"
+#include "zmpc/solvers/interior_point.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -65,6 +66,26 @@ TEST(NoAllocation, ActiveSetSolveColdAndHot) {
   EXPECT_EQ(solver.solve(p1, guess, &previous), SolveStatus::solved);
   EXPECT_GT(solver.info().iterations, 0);
   EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+TEST(NoAllocation, InteriorPointSolveColdAndWarm) {
+  test::RandomProblemOptions o;
+  o.samples = 75;
+  o.outside = 0.3;
+  o.push = 0.3;
+  const Problem p1 = test::random_problem(11, o), p2 = test::random_problem(12, o);
+  for (const InteriorPointSettings& settings :
+       {InteriorPointSettings::tight(), InteriorPointSettings::paper_barrier()}) {
+    InteriorPointSolver solver(100, settings);  // capacity above N
+    ASSERT_EQ(solver.solve(p1), SolveStatus::solved);  // warm-up: sizes the solution to N
+    const Solution previous = solver.solution();
+
+    const long before = g_allocations.load();
+    EXPECT_EQ(solver.solve(p2), SolveStatus::solved);
+    EXPECT_EQ(solver.solve(p1, previous), SolveStatus::solved);
+    EXPECT_GT(solver.info().iterations, 0);
+    EXPECT_EQ(g_allocations.load() - before, 0);
+  }
 }
 
 }  // namespace

@@ -8,19 +8,24 @@ set(ZMPC_PYTHON_INSTALL_DIR
     "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
     CACHE STRING "Where `cmake --install` puts the zmpc package, relative to the prefix")
 
-# Optional parts of the library, bound when they are built (ZMPC-PYTHON-IP, ZMPC-PYTHON-BENCH).
+# Optional parts of the library, bound when the library builds them.
 get_target_property(_zmpc_library_sources zmpc SOURCES)
 set(ZMPC_PYTHON_HAVE_INTERIOR_POINT 0)
 if(_zmpc_library_sources MATCHES "interior_point\\.cpp")
   set(ZMPC_PYTHON_HAVE_INTERIOR_POINT 1)
 endif()
-# The bench runner (include/zmpc/bench/) is not bound yet: src/bench.cpp goes here.
 set(ZMPC_PYTHON_HAVE_BENCH 0)
+if(_zmpc_library_sources MATCHES "bench/runner\\.cpp")
+  set(ZMPC_PYTHON_HAVE_BENCH 1)
+endif()
 
 set(_zmpc_python_sources src/module.cpp src/model.cpp src/solvers.cpp src/io.cpp
     src/walking.cpp)
 if(ZMPC_PYTHON_HAVE_INTERIOR_POINT)
   list(APPEND _zmpc_python_sources src/interior_point.cpp)
+endif()
+if(ZMPC_PYTHON_HAVE_BENCH)
+  list(APPEND _zmpc_python_sources src/bench.cpp)
 endif()
 pybind11_add_module(zmpc_python MODULE ${_zmpc_python_sources})
 set_target_properties(zmpc_python PROPERTIES OUTPUT_NAME _zmpc
@@ -31,7 +36,7 @@ target_compile_definitions(zmpc_python PRIVATE ZMPC_VERSION="${PROJECT_VERSION}"
 target_link_libraries(zmpc_python PRIVATE zmpc::zmpc zmpc_warnings)
 
 # The pure-Python part of the package, copied next to the extension.
-set(_zmpc_python_files __init__.py walking.py)
+set(_zmpc_python_files __init__.py walking.py bench.py)
 set(_zmpc_python_copies)
 foreach(file IN LISTS _zmpc_python_files)
   add_custom_command(OUTPUT ${ZMPC_PYTHON_PACKAGE_DIR}/${file}

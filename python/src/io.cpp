@@ -85,6 +85,17 @@ void run_dense(const Problem& problem, const SolveOptions&, SolverRun& run) {
   take(solver, run);
 }
 
+#if ZMPC_PYTHON_HAVE_INTERIOR_POINT
+void run_interior_point(const Problem& problem, const SolveOptions& options, SolverRun& run) {
+  InteriorPointSettings settings;  // defaults (primal-dual, tight), cold start
+  if (options.mode == "barrier") settings.method = InteriorPointSettings::Method::barrier;
+  if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
+  InteriorPointSolver solver(problem.size(), settings);
+  solver.solve(problem);
+  take(solver, run);
+}
+#endif
+
 using SolveFunction = void (*)(const Problem&, const SolveOptions&, SolverRun&);
 
 struct SolverEntry {
@@ -95,12 +106,16 @@ struct SolverEntry {
   bool takes_max_iterations;
 };
 
-// ZMPC-PYTHON-IP: when `zmpc solve --solver ip` lands in apps/zmpc/solve_command.cpp, give
-// "ip" the same run function here (same settings, same --mode values).
+// The table of apps/zmpc/solve_command.cpp, entry for entry: keep them identical.
 constexpr SolverEntry kSolvers[] = {
     {"as", "exact primal active set (ActiveSetSolver), the default", run_active_set,
      "exact, approximate", true},
+#if ZMPC_PYTHON_HAVE_INTERIOR_POINT
+    {"ip", "interior point (InteriorPointSolver)", run_interior_point, "primal-dual, barrier",
+     true},
+#else
     {"ip", "interior point", nullptr, nullptr, true},
+#endif
     {"dense", "dense condensed formulation, Goldfarb-Idnani (the paper's baseline)", run_dense,
      nullptr, false},
 };

@@ -22,9 +22,14 @@ def without_time(d):
     return d
 
 
+IP_OPTIONS = [{"solver": "ip"}, {"solver": "ip", "mode": "barrier"},
+              {"solver": "ip", "mode": "primal-dual", "max_iterations": 3}]
+
+
 @pytest.mark.parametrize("name", ["straight_walk.json", "turning_walk.json"])
 @pytest.mark.parametrize("options", [{}, {"solver": "dense"}, {"mode": "approximate"},
-                                     {"mode": "exact", "max_iterations": 5}])
+                                     {"mode": "exact", "max_iterations": 5}] +
+                         (IP_OPTIONS if zmpc.HAVE_INTERIOR_POINT else []))
 def test_solve_gives_the_dict_the_cli_prints(cli, name, options):
     path = PROBLEMS / name
     args = [path]
@@ -35,13 +40,16 @@ def test_solve_gives_the_dict_the_cli_prints(cli, name, options):
     if "max_iterations" in options:
         args += ["--max-iterations", options["max_iterations"]]
     run = run_cli(cli, *args)
+    if run.returncode == 2 and "not available yet" in run.stderr:
+        pytest.skip("this zmpc executable does not offer " + " ".join(map(str, args[1:])))
     expected = json.loads(run.stdout)
     got = zmpc.solve(json.loads(path.read_text()), **options)
     assert without_time(got) == without_time(expected)
     # The CLI exits 1 exactly when the status is not solved; the dict says which.
     assert run.returncode == (0 if got["status"] == "solved" else 1), run.stderr
     if "max_iterations" in options:
-        assert got["status"] == "iteration_limit" and got["iterations"] == 5
+        assert got["status"] == "iteration_limit"
+        assert got["iterations"] == options["max_iterations"]
 
 
 def test_every_form_of_the_problem_gives_the_same_result():

@@ -60,7 +60,7 @@ if HAVE_INTERIOR_POINT:
 
 __version__ = getattr(_zmpc, "__version__", "unknown")
 
-from . import walking  # noqa: E402,F401
+from . import bench, walking  # noqa: E402,F401
 
 
 def solve_json(problem, solver="as", mode=None, max_iterations=None, indent=2):

@@ -30,6 +30,7 @@ STYLE = {  # the paper's Fig. 1: red diamonds (sparse, its solver), blue circles
     "as-cold": dict(color="tab:orange", marker="v"),
     "as-hot": dict(color="tab:purple", marker="^"),
     "ip": dict(color="tab:brown", marker="s"),
+    "ip-paper": dict(color="tab:olive", marker="P"),
     "dense": dict(color="tab:blue", marker="o"),
 }
 

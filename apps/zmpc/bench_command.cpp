@@ -122,11 +122,13 @@ void add_bench_command(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--solvers", options->bench.solvers,
-                  "solvers to run, comma separated (default: all of " + bench::solver_names() +
-                      ")")
+                  "solvers to run, comma separated, of " + bench::solver_names() +
+                      " (default: all but ip-paper)")
       ->delimiter(',');
   cmd->add_option("--steps", options->bench.steps, "steps of the walk (default 10, 3 with --quick)")
       ->check(CLI::Range(1, 1000));
+  cmd->add_flag("!--no-scenarios", options->bench.scenarios,
+                "skip the nonuniform-T / varying-height comparison");
   cmd->add_flag("--no-plots", options->no_plots, "do not run the plotting script");
   cmd->add_option("--plot-script", options->plot_script,
                   "path of tools/plot_bench.py (default: found automatically)");

@@ -130,7 +130,7 @@ void derive(BenchResult& r) {
     }
   }
   for (const Crossover& c : r.crossovers)
-    if (c.sparse == "as-cold" || c.sparse == "as-paper")
+    if (c.sparse == "as-cold" || c.sparse == "as-paper" || c.sparse == "ip")
       add_aim(r, "crossover N with " + c.dense + " (" + c.method + "; the paper: about 10)",
               c.sparse, c.samples, 10.0, c.method != "none");
 }
@@ -243,11 +243,14 @@ BenchResult run_bench(const BenchOptions& options) {
     r.run.cubic_full_samples = 75;
     r.run.cubic_min_qps = 2;
     r.run.cubic_capped_repeats = 1;
+  } else {
+    r.run.cubic_min_qps = 5;
   }
   std::vector<const SolverSpec*> specs;
   for (const SolverSpec& s : solver_table())
-    if (options.solvers.empty() ||
-        std::find(options.solvers.begin(), options.solvers.end(), s.name) != options.solvers.end())
+    if (options.solvers.empty() ? s.by_default
+                                : std::find(options.solvers.begin(), options.solvers.end(),
+                                            s.name) != options.solvers.end())
       specs.push_back(&s);
   const int steps = options.effective_steps();
 

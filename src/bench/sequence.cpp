@@ -15,6 +15,7 @@ namespace {
 
 constexpr double kNominalHeight = 0.8;  // [m], examples/straight.yaml
 constexpr double kLowHeight = 0.7;      // [m], examples/variable_height.yaml
+constexpr double kDivergence = 1.0;     // [m] of the CoM from the support centre
 
 [[noreturn]] void bad(const std::string& field, const std::string& value, const char* why) {
   throw std::invalid_argument("bench walk: " + field + " = " + value + ": " + why);
@@ -162,6 +163,18 @@ WalkSequence make_walk_sequence(const WalkSetup& setup) {
       seq.com_height_min = std::min(seq.com_height_min, height.at(t));
       seq.com_height_max = std::max(seq.com_height_max, height.at(t));
       previous = t;
+    }
+    // A closed loop that replans every dt with samples much longer than dt can diverge
+    // (seen for T >= 187.5 ms, N <= 8 at P = 1.5 s): say so rather than fail on a huge state.
+    const double off = (Vector2(cx[0], cy[0]) - plan.support(now).centre).lpNorm<Eigen::Infinity>();
+    if (!(off <= kDivergence)) {
+      throw std::runtime_error(
+          "bench walk '" + setup.scenario + "', N = " + std::to_string(n) +
+          ": the closed loop diverges (the CoM is " + std::to_string(off) +
+          " m from the support at t = " + std::to_string(walking::to_seconds(now)) +
+          " s): samples of " + std::to_string(1e3 * p.preview[0].T) +
+          " ms are too long for a control period of " +
+          std::to_string(1e3 * walking::to_seconds(setup.control_period)) + " ms");
     }
     const SolveStatus status = solver.solve(p);
     if (status != SolveStatus::solved) {

@@ -4,6 +4,7 @@
 
 #include "zmpc/solvers/active_set.hpp"
 #include "zmpc/solvers/dense.hpp"
+#include "zmpc/solvers/interior_point.hpp"
 #include "zmpc/walking/preview.hpp"
 
 namespace zmpc::bench {
@@ -98,6 +99,11 @@ const std::vector<SolverSpec>& solver_table() {
       {"as-paper", "the paper's Algorithm 1 (approximate: adds only), cold start",
        Accuracy::approximate, false,
        maker<Cold<ActiveSetSolver>>(ActiveSetSettings::paper_approximate())},
+      {"ip", "interior point, primal-dual Mehrotra (tight tolerances), cold start",
+       Accuracy::exact, false, maker<Cold<InteriorPointSolver>>(InteriorPointSettings::tight())},
+      {"ip-paper", "the paper's log-barrier interior point (Sec. V-C), cold start",
+       Accuracy::exact, false,
+       maker<Cold<InteriorPointSolver>>(InteriorPointSettings::paper_barrier()), false},
       {"dense", "condensed QP formed, then solved by Goldfarb-Idnani", Accuracy::exact, true,
        maker<Dense>(DenseSettings{})},
   };

@@ -52,7 +52,10 @@ TEST(BenchJson, HasTheDocumentedFields) {
 
   std::set<std::string> names;
   for (const json& s : j["solvers"]) names.insert(s["name"].get<std::string>());
-  EXPECT_EQ(names.size(), solver_table().size());
+  std::set<std::string> defaults;
+  for (const SolverSpec& s : solver_table())
+    if (s.by_default) defaults.insert(s.name);
+  EXPECT_EQ(names, defaults);
 
   std::set<std::tuple<std::string, int, std::string>> seen;
   for (const json& f : j["figures"]) {

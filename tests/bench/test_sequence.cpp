@@ -105,6 +105,19 @@ TEST(BenchSequence, ClosedLoopAppliesTheOptimalJerks) {
   }
 }
 
+// N = 6 (T = 250 ms, replanned every 20 ms) diverges in the y axis within the walk: reported
+// as such, before a QP becomes invalid.
+TEST(BenchSequence, ReportsADivergingLoop) {
+  WalkSetup s = paper_walk(10);
+  s.samples = 6;
+  try {
+    make_walk_sequence(s);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("diverges"), std::string::npos) << e.what();
+  }
+}
+
 TEST(BenchSequence, RejectsBadSetups) {
   WalkSetup s = paper_walk(1);
   s.samples = 0;

@@ -103,10 +103,13 @@ Machine read_machine();             ///< everything but load_end
 std::array<double, 3> load_average();
 
 struct BenchOptions {
+  /// quick: a 3-step walk (115 QPs), 3 passes, the dense solver capped above N = 75 (at
+  /// least 2 QPs, 1 pass). Else a 10-step walk (395 QPs), 5 passes, the dense solver capped
+  /// above N = 150 (at least 5 QPs, 2 passes). See RunOptions.
   bool quick = false;
   int repeats = 0;     ///< 0: 5, or 3 with quick
   std::vector<int> sizes = {10, 25, 75, 150, 300, 750};
-  std::vector<std::string> solvers;  ///< empty: the whole table
+  std::vector<std::string> solvers;  ///< empty: the table's by_default entries
   int steps = 0;       ///< walk length; 0: 10, or 3 with quick
   bool scenarios = true;  ///< the Sec. IV discretisation / height comparison
   std::function<void(const std::string&)> progress;

@@ -80,7 +80,8 @@ void sample_times(const WalkSetup& setup, Tick now, std::vector<Tick>& times);
 
 /// Runs the closed loop with the exact active-set solver (cold starts) and records the QPs.
 /// Throws std::invalid_argument for a bad setup, std::runtime_error if a QP of the loop is
-/// not solved.
+/// not solved or the loop diverges (the CoM more than 1 m from the support's centre, as
+/// happens with samples much longer than the control period: N <= 8 at P = 1.5 s).
 WalkSequence make_walk_sequence(const WalkSetup& setup);
 
 }  // namespace zmpc::bench

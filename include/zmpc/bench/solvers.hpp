@@ -49,9 +49,12 @@ struct SolverSpec {
   /// O(N^3) per QP (the dense baseline): the runner caps how many QPs it gets at large N.
   bool cubic = false;
   std::function<std::unique_ptr<BenchSolver>(int max_samples)> make;
+  /// Run when no solver list is given (else only by name, e.g. `--solvers ip-paper`).
+  bool by_default = true;
 };
 
-/// Every solver, in table order: as-cold, as-hot, as-paper, [ip, ...], dense.
+/// Every solver, in table order: as-cold, as-hot, as-paper, ip, ip-paper (not by default),
+/// dense.
 const std::vector<SolverSpec>& solver_table();
 /// The entry named `name`; throws std::invalid_argument listing the names if there is none.
 const SolverSpec& find_solver(const std::string& name);

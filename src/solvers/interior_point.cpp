@@ -56,6 +56,10 @@ namespace {
 
 // Where a one-sided bound puts the starting ZMP when the reference is not well inside [m].
 constexpr double kOneSidedOffset = 0.01;
+// The barrier method starts on E v = e and keeps to it with refined Newton steps; a relative
+// dynamics residual above this means the steps are rounding noise (e.g. states of 1e12 and
+// more from a long preview of the unstable pendulum started at the rectangle centres).
+constexpr double kLostFeasibility = 1e-4;
 // Bound on the decreases of kappa without a Newton step in between (a bounded loop).
 constexpr int kMaxBarrierDecreases = 1000;
 
@@ -500,10 +504,15 @@ double InteriorPointSolver::Workspace::newton_defect() {
 
 // Iterative refinement of a Newton step (as the active set's eq. 5.9): with rho = r_p + E dv,
 // S c = rho, dlambda += c and dv -= D E^T c, until rho is below a tenth of the dynamics
-// tolerance (at most refinement_steps passes). The stationarity rows are unchanged.
+// tolerance or stops halving (at most refinement_steps passes). The stationarity rows are
+// unchanged.
 void InteriorPointSolver::Workspace::refine_newton() {
+  double previous = INFINITY;
   for (int pass = 0; pass < settings.refinement_steps; ++pass) {
-    if (!(newton_defect() > 0.1 * settings.dynamics_tolerance)) return;
+    const double defect = newton_defect();
+    // Done, or no longer halving (rounding level for this S).
+    if (!(defect > 0.1 * settings.dynamics_tolerance) || !(defect < 0.5 * previous)) return;
+    previous = defect;
     schur.solve(rt.leftCols(n));
     dlam.leftCols(n) += rt.leftCols(n);
     correct(rt);
@@ -749,6 +758,10 @@ SolveStatus InteriorPointSolver::Workspace::run_barrier(bool warm) {
       info.message = "a non-finite residual";
       return SolveStatus::numerical_failure;
     }
+    if (r.dynamics > kLostFeasibility) {  // a feasible method whose steps no longer are
+      info.message = "the Newton steps lost the dynamics (ill-conditioned problem)";
+      return SolveStatus::numerical_failure;
+    }
     if (!last_kappa && r.stationarity <= s.centering_tolerance &&
         r.dynamics <= s.centering_tolerance && decreases < kMaxBarrierDecreases) {
       kappa = max2(kappa * s.barrier_decrease, s.barrier_final);  // centred: the next problem
@@ -774,9 +787,20 @@ SolveStatus InteriorPointSolver::Workspace::run_barrier(bool warm) {
       return SolveStatus::numerical_failure;
     }
     // Backtracking line search on f + kappa phi (eq. IP.20) from the largest step that keeps
-    // strict feasibility; the change is evaluated without cancellation.
-    double slope = 0.0, curvature = 0.0;  // slope includes the linear part of kappa phi
-    directional(slope, curvature);
+    // strict feasibility; the change is evaluated without cancellation. The merit is the
+    // Lagrangian f + kappa phi + nu^T (E v - e), nu = lambda + dlambda (on E v = e it is
+    // f + kappa phi); by (IP.7) its slope along dv is -dv^T G dv, summed directly: the
+    // product grad^T dv cancels to rounding noise near the centre when the multipliers are
+    // large, and nu^T r_p can flip its sign.
+    double slope = 0.0, curvature = 0.0;
+    directional(slope, curvature);  // curvature = dv^T Q dv; slope recomputed below
+    slope = -curvature;
+    for (int j = 0; j < n; ++j)
+      for (int a = 0; a < 2; ++a) {
+        const double step = dv(3 * a, j);
+        if (finite_lower(a, j)) slope -= zl(a, j) / sl(a, j) * step * step;
+        if (finite_upper(a, j)) slope -= zu(a, j) / su(a, j) * step * step;
+      }
     slack_step(dsl, dsu);
     double t = min2(1.0, s.step_fraction * max_step(dsl, dsu));
     if (slope < 0.0) {

@@ -35,8 +35,8 @@ struct InteriorPointSettings {
 
   /// Iterative refinement of each Newton step (eq. IP.13): at most this many extra Schur
   /// solves while the step misses the linearised dynamics by more than a tenth of
-  /// dynamics_tolerance.
-  int refinement_steps = 2;
+  /// dynamics_tolerance and each pass at least halves the miss.
+  int refinement_steps = 4;
 
   /// Fraction of the distance to the boundary that a step may cover (eq. IP.10).
   double step_fraction = 0.99;

@@ -413,6 +413,28 @@ TEST(InteriorPoint, FastPresetIsLooserAndShorter) {
   EXPECT_LT(fast_steps, tight_steps);
 }
 
+// An 8 s preview (N = 20, T = 0.4 s): from the rectangle centres the states of the start
+// reach 1e12 (the pendulum is unstable). The primal-dual method solves it; the barrier
+// method, whose steps must keep the dynamics, loses them to rounding and must say so rather
+// than return a wrong point as solved (docs/interior_point.md, Sec. 4).
+TEST(InteriorPoint, LongPreviewIsSolvedOrReportedNeverWrong) {
+  const Problem p = test::straight_walk(20, 4, 0.15, 0.1, 0.4, 0);
+  const double exact = exact_objective(p);
+  InteriorPointSolver pd(20);
+  ASSERT_EQ(pd.solve(p), SolveStatus::solved) << pd.info().message;
+  EXPECT_LT(compute_kkt_residuals(p, pd.solution()).max_relative(), kKktTolerance);
+  expect_relative_near(pd.info().objective, exact, kObjectiveTolerance, "primal-dual");
+  InteriorPointSolver barrier(20, InteriorPointSettings::paper_barrier());
+  const SolveStatus status = barrier.solve(p);
+  if (status == SolveStatus::solved) {
+    EXPECT_LT(compute_kkt_residuals(p, barrier.solution()).max_relative(), kKktTolerance);
+  } else {
+    EXPECT_EQ(status, SolveStatus::numerical_failure);
+    EXPECT_NE(std::string(barrier.info().message).find("dynamics"), std::string::npos);
+    EXPECT_TRUE(barrier.solution().state.allFinite());
+  }
+}
+
 TEST(InteriorPoint, BadInputIsAStatusWithAMessage) {
   InteriorPointSolver solver(10);
   Problem p = test::random_problem(1, {});

@@ -115,8 +115,9 @@ py::dict sequence_result_dict(const SequenceResult& s) {
 
 std::vector<const SolverSpec*> specs_of(const py::object& names) {
   std::vector<const SolverSpec*> out;
-  if (names.is_none()) {
-    for (const SolverSpec& s : solver_table()) out.push_back(&s);
+  if (names.is_none()) {  // as the runner: the table's by_default entries
+    for (const SolverSpec& s : solver_table())
+      if (s.by_default) out.push_back(&s);
   } else {
     for (const std::string& n : names.cast<std::vector<std::string>>())
       out.push_back(&find_solver(n));
@@ -215,6 +216,7 @@ void bind_bench(py::module_& parent) {
       d["description"] = s.description;
       d["accuracy"] = s.accuracy;
       d["cubic"] = s.cubic;
+      d["by_default"] = s.by_default;
       l.append(d);
     }
     return l;

@@ -68,6 +68,10 @@ def test_run_sequence_checks_every_solver_against_the_exact_active_set():
     assert lines  # progress was reported
     with pytest.raises(ValueError, match="qp"):
         bench.run_sequence(seq, ["qp"])
+    table = bench.solver_table()
+    assert [s["name"] for s in table] == bench.solver_names()
+    default = [s["name"] for s in table if s["by_default"]]
+    assert list(bench.run_sequence(seq, repeats=1)["solvers"]) == default
 
 
 def strip_timings(x):
@@ -75,7 +79,8 @@ def strip_timings(x):
     if isinstance(x, dict):
         return {k: strip_timings(v) for k, v in x.items()
                 if not k.endswith("_us") and k not in
-                {"elapsed_s", "machine", "slopes", "aims", "crossovers"}}
+                {"elapsed_s", "machine", "slopes", "aims", "crossovers",
+                  "median_ratio_to_uniform"}}
     if isinstance(x, list):
         return [strip_timings(v) for v in x]
     return x
@@ -83,19 +88,20 @@ def strip_timings(x):
 
 def test_run_bench_gives_the_bench_json_of_the_cli(cli, tmp_path):
     args = ["--quick", "--sizes", "10,25", "--solvers", "as-cold,as-hot", "--steps", "1",
-            "--no-scenarios", "--repeat", "1"]
+            "--repeat", "1"]
     run = subprocess.run([cli, "bench", *args, "--no-plots", "-q", "--out", str(tmp_path)],
                          capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr
     expected = json.loads((tmp_path / "bench.json").read_text())
     result = bench.run_bench(quick=True, sizes=[10, 25], solvers=["as-cold", "as-hot"],
-                             steps=1, scenarios=False, repeats=1)
+                             steps=1, repeats=1)
     got = result.to_dict()
     assert strip_timings(got) == strip_timings(expected)
     assert json.loads(result.to_json()) == got
     assert "as-hot" in result.table()
     assert [s["setup"].samples for s in result.sweep] == [10, 25]
     assert result.walk["solvers"]["as-hot"]["agrees"]
+    assert len(result.scenarios) == 4 and len(got["scenarios"]) > 0
     path = result.write_json(str(tmp_path / "py"))
     assert json.loads(open(path).read()) == got
     with pytest.raises(ValueError):

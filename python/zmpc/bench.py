@@ -48,7 +48,8 @@ if _zmpc.HAVE_BENCH:
         return _zmpc.bench._run_bench(options, progress)
 
     def run_sequence(sequence, solvers=None, options=None, progress=None, **fields):
-        """Times and checks solvers (names of solver_names(); None: all) on a WalkSequence,
+        """Times and checks solvers (names of solver_names(); None: those of solver_table()
+        marked by_default, as `zmpc bench` without --solvers) on a WalkSequence,
         as the runner does for each sequence of `zmpc bench`. `options`: a RunOptions, or
         its fields as keywords. Returns a dict: setup, qps, t (per QP, s), the reference's
         active-set sizes and objectives, and "solvers": {name: {time_us, iterations,

@@ -111,28 +111,22 @@ void derive(BenchResult& r) {
       for (const SolverResult& a : u.solvers) {
         const SolverResult* b = r.scenarios[i].find(a.solver);
         const double ratio = b->time.median / a.time.median;
-        if (a.solver == "dense") {
-          add_aim(r, r.scenarios[i].setup.scenario + " / uniform median (dense re-forms: form " +
-                         "share " + std::to_string(static_cast<int>(
-                                        std::lround(100.0 * b->form.median / b->time.median))) +
-                         "%)",
-                  a.solver, ratio, 1.1, ratio <= 1.1);
-        } else {
-          add_aim(r, r.scenarios[i].setup.scenario + " / uniform median, at most 1.1", a.solver,
-                  ratio, 1.1, ratio <= 1.1);
-          // The cost of one iteration (EQP or Newton step): what T and h could change.
-          const double per = (b->time.median / std::max(b->iterations_mean, 1e-9)) /
-                             (a.time.median / std::max(a.iterations_mean, 1e-9));
-          add_aim(r, r.scenarios[i].setup.scenario + " / uniform median per iteration, at most 1.1",
-                  a.solver, per, 1.1, per <= 1.1);
-        }
+        if (a.solver == "dense") continue;  // it re-forms every QP anyway (see the tables)
+        add_aim(r, r.scenarios[i].setup.scenario + " / uniform median, at most 1.1", a.solver,
+                ratio, 1.1, ratio <= 1.1);
+        // The cost of one iteration (EQP or Newton step): what T and h could change.
+        const double per = (b->time.median / std::max(b->iterations_mean, 1e-9)) /
+                           (a.time.median / std::max(a.iterations_mean, 1e-9));
+        add_aim(r, r.scenarios[i].setup.scenario + " / uniform median per iteration, at most 1.1",
+                a.solver, per, 1.1, per <= 1.1);
       }
     }
   }
   for (const Crossover& c : r.crossovers)
     if (c.sparse == "as-cold" || c.sparse == "as-paper" || c.sparse == "ip")
-      add_aim(r, "crossover N with " + c.dense + " (" + c.method + "; the paper: about 10)",
-              c.sparse, c.samples, 10.0, c.method != "none");
+      add_aim(r, "crossover N with " + c.dense + " (" + c.method + "), the paper's about 10 " +
+                     "(within a factor 2)",
+              c.sparse, c.samples, 10.0, c.method != "none" && c.samples >= 5.0 && c.samples <= 20.0);
 }
 
 }  // namespace

@@ -123,7 +123,7 @@ void BlockTridiagonalSchur::reserve(int max_blocks) {
   stages_.resize(static_cast<std::size_t>(max_blocks));
   l_diag_.resize(static_cast<std::size_t>(max_blocks));
   l_sub_.resize(static_cast<std::size_t>(max_blocks));
-  coupled_.assign(static_cast<std::size_t>(max_blocks), 1);  // forces clearing on first use
+  coupled_.assign(static_cast<std::size_t>(max_blocks), 0);
 }
 
 void BlockTridiagonalSchur::set_size(int n) { n_ = n; }
@@ -221,13 +221,12 @@ bool BlockTridiagonalSchur::factor(int first) {
     // Block rows up to i are x/y decoupled while no stage up to i couples them (eq. 5.4).
     const bool coupled_before = i > 0 && coupled_[i - 1];
     const RotatedWeights w = rotated(stage(i));
-    const bool was_coupled = coupled_[i];
     coupled_[i] = coupled_before || w.zxy != 0.0;
     if (!coupled_[i]) {
-      if (was_coupled) {  // clear the x-y blocks left by a coupled factorisation
-        l_diag_[i].setZero();
-        if (i + 1 < n_) l_sub_[i].setZero();
-      }
+      // The x-y blocks are exact zeros: written every time, since an earlier coupled
+      // factorisation (of this or a longer problem) may have left entries there.
+      l_diag_[i].block<3, 3>(0, 3).setZero(), l_diag_[i].block<3, 3>(3, 0).setZero();
+      if (i + 1 < n_) l_sub_[i].block<3, 3>(0, 3).setZero(), l_sub_[i].block<3, 3>(3, 0).setZero();
       double prev_x[3] = {0, 0, 0}, prev_y[3] = {0, 0, 0};
       if (i > 0) {
         const RotatedWeights q = rotated(stage(i - 1));

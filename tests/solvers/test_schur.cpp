@@ -124,6 +124,34 @@ TEST_P(SchurSweep, PartialRefactorAfterUpdateAndDowndate) {
 
 INSTANTIATE_TEST_SUITE_P(N, SchurSweep, ::testing::Values(1, 2, 3, 10, 75, 200));
 
+// One object reused across sizes and between coupled and decoupled rows (as a solver reuses
+// its kernel from one QP to the next) gives the factor of a fresh dense LLT every time.
+TEST(Schur, ReuseAcrossSizesAndCoupling) {
+  std::mt19937_64 rng(9);
+  BlockTridiagonalSchur s;
+  s.reserve(12);
+  // Coupled, then shorter and decoupled (its last row keeps the old L_{i+1,i}), then longer.
+  const std::pair<int, bool> sequence[] = {{12, true}, {4, false}, {12, false}, {12, true},
+                                           {4, false}, {7, true}, {12, false}};
+  for (const auto& [n, rotated] : sequence) {
+    BlockTridiagonalSchur fresh;
+    randomise(fresh, n, rng, 0.4);
+    if (!rotated) {  // decoupled: theta = 0 everywhere
+      for (int i = 0; i < n; ++i) fresh.stage(i).cos_theta = 1.0, fresh.stage(i).sin_theta = 0.0;
+    }
+    s.set_size(n);
+    for (int i = 0; i < n; ++i) s.stage(i) = fresh.stage(i);
+    ASSERT_TRUE(s.factor());
+    const Eigen::LLT<Eigen::MatrixXd> llt(s.dense_matrix());
+    const Eigen::MatrixXd l_ref = llt.matrixL();
+    EXPECT_LT(relative_error(s.dense_factor(), l_ref), 1e-9) << "n " << n;
+    Matrix6X b = Matrix6X::Random(6, n), x = b;
+    s.solve(x);
+    const Eigen::Map<const Eigen::VectorXd> xv(x.data(), 6 * n), bv(b.data(), 6 * n);
+    EXPECT_LT((s.dense_matrix() * xv - bv).norm() / bv.norm(), 1e-9) << "n " << n;
+  }
+}
+
 TEST(Schur, AllZmpFixedStaysPositiveDefinite) {
   // Even with every ZMP fixed, the jerk columns keep E_F full row rank (eq. 5.4).
   std::mt19937_64 rng(7);

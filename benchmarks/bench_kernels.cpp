@@ -2,6 +2,7 @@
 // Cholesky factorisation of the Schur complement in full, from a middle block after one
 // stage's weights change (the update / downdate of the active-set method, eq. 5.7 of
 // docs/formulation.md), the solve with it, and one EQP through the active-set solver.
+// One Newton step of the interior point likewise.
 // "coupled" = rotated support rectangles (the 6x6 path); else the x/y-decoupled 3x3 path.
 #include <benchmark/benchmark.h>
 
@@ -9,6 +10,7 @@
 
 #include "zmpc/bench/sequence.hpp"
 #include "zmpc/solvers/active_set.hpp"
+#include "zmpc/solvers/interior_point.hpp"
 #include "zmpc/solvers/schur.hpp"
 
 namespace zmpc::bench {
@@ -98,6 +100,21 @@ void BM_SolverOneEqp(benchmark::State& state) {
   }
 }
 
+// One Newton step of the interior point, cold: the solver stopped after its first Schur
+// factorisation (the start's multiplier estimate counts as one).
+void BM_InteriorPointOneNewtonStep(benchmark::State& state) {
+  const Problem p = problem(static_cast<int>(state.range(0)), state.range(1) != 0);
+  InteriorPointSettings settings = InteriorPointSettings::tight();
+  settings.max_iterations = 1;
+  settings.check_kkt = false;
+  InteriorPointSolver solver(p.size(), settings);
+  for (auto _ : state) {
+    const SolveStatus s = solver.solve(p);
+    if (s != SolveStatus::solved && s != SolveStatus::iteration_limit)
+      state.SkipWithError(solver.info().message);
+  }
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (int coupled : {0, 1})
     for (int n : {10, 25, 75, 150, 300, 750}) b->Args({n, coupled});
@@ -107,6 +124,7 @@ BENCHMARK(BM_SchurFactorFull)->Apply(sizes);
 BENCHMARK(BM_SchurFactorFromMiddle)->Apply(sizes);
 BENCHMARK(BM_SchurSolve)->Apply(sizes);
 BENCHMARK(BM_SolverOneEqp)->Apply(sizes);
+BENCHMARK(BM_InteriorPointOneNewtonStep)->Apply(sizes);
 
 }  // namespace
 }  // namespace zmpc::bench

@@ -50,6 +50,7 @@ void run(benchmark::State& state, const char* name) {
 void BM_AsCold(benchmark::State& s) { run(s, "as-cold"); }
 void BM_AsHot(benchmark::State& s) { run(s, "as-hot"); }
 void BM_AsPaper(benchmark::State& s) { run(s, "as-paper"); }
+void BM_Ip(benchmark::State& s) { run(s, "ip"); }
 void BM_Dense(benchmark::State& s) { run(s, "dense"); }
 
 /// The dense baseline's forming alone (O(N^2), eq. D.4-D.9 of docs/dense.md).
@@ -67,6 +68,7 @@ void BM_DenseForm(benchmark::State& state) {
 BENCHMARK(BM_AsCold) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AsHot) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AsPaper) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Ip) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dense)->Arg(10)->Arg(25)->Arg(75)->Arg(150)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DenseForm) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
 

@@ -61,6 +61,17 @@ if(ZMPC_BUILD_TESTS)
   if(TARGET zmpc_cli)
     list(APPEND _zmpc_python_env ZMPC_CLI=$<TARGET_FILE:zmpc_cli>)
   endif()
+  if(ZMPC_SANITIZE)
+    # The module carries AddressSanitizer: its runtime must be loaded before Python starts,
+    # with libstdc++ (else ASan's __cxa_throw interceptor finds no real __cxa_throw), and
+    # what CPython itself keeps allocated at exit is not a leak of ours.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE _zmpc_asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+                    OUTPUT_VARIABLE _zmpc_libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _zmpc_python_env LD_PRELOAD=${_zmpc_asan}:${_zmpc_libstdcxx}
+         ASAN_OPTIONS=detect_leaks=0)
+  endif()
   add_test(NAME python.pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests)

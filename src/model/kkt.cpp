@@ -27,8 +27,10 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s) {
 KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const Weights& w) {
   KktResiduals r;
   const int n = p.size();
+  const int m = p.footstep_count();
   if (s.size() != n || s.jerk.cols() != n || s.dynamics_multiplier.cols() != n ||
-      s.bound_multiplier.cols() != n) {
+      s.bound_multiplier.cols() != n || s.footstep_shift.cols() != m ||
+      s.footstep_multiplier.cols() != m) {
     r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
     r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
     return r;
@@ -54,9 +56,11 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
                                              x.lpNorm<Eigen::Infinity>()}));
 
     // Stationarity in x_k, eq. (2.5): Q x + q - lambda_k + A_k^T lambda_{k+1} - Rbar_k mu_k.
+    const Vector2 shift = m > 0 ? p.support_shift(k, s.footstep_shift) : Vector2::Zero();
+    const Vector2 ref = q.zmp_ref + shift;
     Vector6 grad_f = q_diag.cwiseProduct(x);
-    grad_f(0) -= w.zmp * q.zmp_ref.x();
-    grad_f(3) -= w.zmp * q.zmp_ref.y();
+    grad_f(0) -= w.zmp * ref.x();
+    grad_f(3) -= w.zmp * ref.y();
     // Scales are the magnitudes of the summed terms, |A|^T |lambda| etc. (componentwise
     // backward error): a product that cancels must not shrink its own yardstick.
     Vector6 coupling = Vector6::Zero(), coupling_scale = Vector6::Zero();
@@ -91,7 +95,8 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
         su / std::max({1.0, ju.lpNorm<Eigen::Infinity>(), bl_scale.lpNorm<Eigen::Infinity>()}));
 
     // Bounds on R^T z and complementarity with mu (positive: lower, negative: upper).
-    const Vector2 local(cs * x(0) + sn * x(3), -sn * x(0) + cs * x(3));  // R^T z
+    const Vector2 zs(x(0) - shift.x(), x(3) - shift.y());
+    const Vector2 local(cs * zs.x() + sn * zs.y(), -sn * zs.x() + cs * zs.y());  // R^T (z - shift)
     for (int a = 0; a < 2; ++a) {
       const double lo = q.zmp_min(a), hi = q.zmp_max(a), v = local(a);
       r.bound_violation = std::max({r.bound_violation, lo - v, v - hi});
@@ -100,6 +105,45 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
       if (m > 0.0) {
         r.complementarity = std::max(r.complementarity, m * gap);
         r.complementarity_relative = std::max(r.complementarity_relative, m * gap / std::max(1.0, m));
+      }
+    }
+  }
+  // Stationarity in s_i, eq. (7.4): mu_i s_i + sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k) - nu_i
+  // with e_k = z_k - zref_k - shift_k; one pass over the samples per footstep (O(N m), no
+  // allocation: solvers call this inside solve()).
+  for (int i = 0; i < m; ++i) {
+    const FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
+    const double ci = std::cos(f.theta), si_ = std::sin(f.theta);
+    Vector2 sum = Vector2::Zero();
+    double terms = 0.0;
+    for (int k = 1; k <= n; ++k) {
+      const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
+      for (const FootstepShare& share : q.footsteps) {
+        if (share.index != i) continue;
+        const Vector2 e = w.zmp * (s.zmp(k) - q.zmp_ref - p.support_shift(k, s.footstep_shift));
+        const Vector2 mu = s.bound_multiplier.col(k - 1);
+        const double cs = std::cos(q.theta), sn = std::sin(q.theta);
+        const Vector2 t = Vector2(cs * mu.x() - sn * mu.y(), sn * mu.x() + cs * mu.y()) - e;
+        sum += share.share * Vector2(ci * t.x() + si_ * t.y(), -si_ * t.x() + ci * t.y());
+        terms = std::max({terms, share.share * e.cwiseAbs().maxCoeff(),
+                          share.share * mu.cwiseAbs().maxCoeff()});
+      }
+    }
+    const Vector2 si = s.footstep_shift.col(i), nu = s.footstep_multiplier.col(i);
+    const Vector2 g = f.weight * si + sum - nu;
+    const double scale = std::max({1.0, f.weight * si.cwiseAbs().maxCoeff(), terms,
+                                   nu.cwiseAbs().maxCoeff()});
+    r.stationarity = std::max(r.stationarity, g.lpNorm<Eigen::Infinity>());
+    r.stationarity_relative = std::max(r.stationarity_relative, g.lpNorm<Eigen::Infinity>() / scale);
+    for (int a = 0; a < 2; ++a) {
+      const double lo = f.shift_min(a), hi = f.shift_max(a), v = si(a);
+      r.bound_violation = std::max({r.bound_violation, lo - v, v - hi});
+      const double gap = nu(a) > 0.0 ? std::abs(v - lo) : nu(a) < 0.0 ? std::abs(hi - v) : 0.0;
+      const double mabs = std::abs(nu(a));
+      if (mabs > 0.0) {
+        r.complementarity = std::max(r.complementarity, mabs * gap);
+        r.complementarity_relative =
+            std::max(r.complementarity_relative, mabs * gap / std::max(1.0, mabs));
       }
     }
   }
@@ -117,10 +161,15 @@ double objective(const Problem& p, const Solution& s) {
   for (int k = 1; k <= p.size(); ++k) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
     f += 0.5 * w.jerk * s.jerk.col(k - 1).squaredNorm();
-    f += 0.5 * w.zmp * (s.zmp(k) - q.zmp_ref).squaredNorm();
+    const Vector2 shift =
+        p.footstep_count() > 0 ? p.support_shift(k, s.footstep_shift) : Vector2::Zero();
+    f += 0.5 * w.zmp * (s.zmp(k) - q.zmp_ref - shift).squaredNorm();
     f += 0.5 * w.velocity * s.velocity(k).squaredNorm();
     f += 0.5 * w.acceleration * s.acceleration(k).squaredNorm();
   }
+  for (int i = 0; i < p.footstep_count() && i < s.footstep_count(); ++i)
+    f += 0.5 * p.footsteps[static_cast<std::size_t>(i)].weight *
+         s.footstep_shift.col(i).squaredNorm();
   return f;
 }
 

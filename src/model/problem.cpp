@@ -43,7 +43,63 @@ bool check_controllable(ProblemError& e, int sample, double T, double h_next,
   return true;
 }
 
+bool fail_footstep(ProblemError& e, int footstep, const char* field, double value,
+                   const char* what) {
+  e.ok = false;
+  e.sample = -1;
+  e.value = value;
+  std::snprintf(e.message, sizeof e.message, "footsteps[%d].%s = %.17g: %s", footstep, field,
+                value, what);
+  return false;
+}
+
+bool check_footsteps(ProblemError& e, const Problem& p, const ProblemLimits& lim) {
+  const int m = p.footstep_count();
+  if (m > lim.max_footsteps)
+    return fail(e, -1, "footsteps.size", m, "exceeds max_footsteps");
+  static const char* const min_names[2] = {"shift_min.x", "shift_min.y"};
+  static const char* const max_names[2] = {"shift_max.x", "shift_max.y"};
+  for (int i = 0; i < m; ++i) {
+    const FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
+    if (!std::isfinite(f.weight) || !(f.weight > 0.0 && f.weight <= lim.max_weight))
+      return fail_footstep(e, i, "weight", f.weight, "must be positive (and at most max_weight)");
+    if (!std::isfinite(f.theta) || std::abs(f.theta) > lim.max_abs_coordinate)
+      return fail_footstep(e, i, "theta", f.theta, "must be finite (and within max_abs_coordinate)");
+    for (int a = 0; a < 2; ++a) {
+      const double lo = f.shift_min(a), hi = f.shift_max(a);
+      if (std::isnan(lo) || !(lo <= 0.0) || (std::isfinite(lo) && -lo > lim.max_abs_coordinate))
+        return fail_footstep(e, i, min_names[a], lo,
+                             "must be <= 0 (the planned position must be allowed)");
+      if (std::isnan(hi) || !(hi >= 0.0) || (std::isfinite(hi) && hi > lim.max_abs_coordinate))
+        return fail_footstep(e, i, max_names[a], hi,
+                             ">= 0 required (the planned position must be allowed)");
+    }
+  }
+  static const char* const index_names[2] = {"footsteps[0].index", "footsteps[1].index"};
+  static const char* const share_names[2] = {"footsteps[0].share", "footsteps[1].share"};
+  for (int k = 0; k < p.size(); ++k) {
+    const auto& shares = p.preview[static_cast<std::size_t>(k)].footsteps;
+    for (int j = 0; j < kMaxFootstepsPerSample; ++j) {
+      const FootstepShare& f = shares[static_cast<std::size_t>(j)];
+      if (f.index == -1) continue;
+      if (f.index < 0 || f.index >= m)
+        return fail(e, k, index_names[j], f.index,
+                    "must be -1 (none) or index a footstep variable");
+      if (!std::isfinite(f.share) || !(f.share > 0.0 && f.share <= 1.0))
+        return fail(e, k, share_names[j], f.share, "must lie in (0, 1]");
+      if (j == 1 && shares[0].index == f.index)
+        return fail(e, k, index_names[j], f.index, "names the same footstep twice");
+    }
+  }
+  return true;
+}
+
 }  // namespace
+
+Vector2 FootstepVariable::world_shift(const Vector2& s) const {
+  const double cs = std::cos(theta), sn = std::sin(theta);
+  return {cs * s.x() - sn * s.y(), sn * s.x() + cs * s.y()};
+}
 
 ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
   ProblemError e;
@@ -108,6 +164,7 @@ ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
       }
     }
   }
+  check_footsteps(e, p, lim);
   return e;
 }
 

@@ -16,8 +16,19 @@ const char* to_string(SolveStatus status) {
 }
 
 int ActiveSet::count() const {
-  return static_cast<int>(std::count_if(state.begin(), state.end(),
-                                        [](BoundState b) { return b != BoundState::free; }));
+  const auto active = [](BoundState b) { return b != BoundState::free; };
+  return static_cast<int>(std::count_if(state.begin(), state.end(), active) +
+                          std::count_if(footstep_state.begin(), footstep_state.end(), active));
+}
+
+void ActiveSet::drop_footsteps(int count, int footsteps) {
+  const std::size_t old_size = footstep_state.size();
+  const std::size_t new_size = 2 * static_cast<std::size_t>(std::max(footsteps, 0));
+  const std::size_t offset = 2 * static_cast<std::size_t>(std::max(count, 0));
+  if (new_size > old_size) footstep_state.resize(new_size, BoundState::free);
+  for (std::size_t i = 0; i < new_size; ++i)
+    footstep_state[i] = i + offset < old_size ? footstep_state[i + offset] : BoundState::free;
+  footstep_state.resize(new_size);
 }
 
 void ActiveSet::shift(int shift, int n) {

@@ -878,6 +878,12 @@ SolveStatus InteriorPointSolver::solve_impl(const Problem& problem, const Soluti
     w.info.status = SolveStatus::invalid_problem;
     return w.info.status;
   }
+  if (problem.footstep_count() > 0) {
+    w.info.message = "footsteps: footstep variables are not supported by the interior-point "
+                     "solver yet (use the active-set solver)";
+    w.info.status = SolveStatus::invalid_problem;
+    return w.info.status;
+  }
   w.load(problem);
   w.start(guess);
   w.start_multipliers(guess);

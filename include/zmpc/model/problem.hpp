@@ -11,7 +11,16 @@
 //   f = sum_{k=0}^{N-1} (w_jerk/2)|u_k|^2
 //     + sum_{k=1}^{N} (w_zmp/2)|z_k - zref_k|^2 + (w_velocity/2)|cdot_k|^2
 //                     + (w_acceleration/2)|cddot_k|^2
+//
+// Optional footstep variables (paper Sec. IV-C; docs/formulation.md, Sec. 7): footstep i
+// has a shift s_i (in its own frame, angle theta_i), Delta r_i = R(theta_i) s_i in the
+// world. A sample governed by footsteps i with shares a_i has its rectangle and its
+// reference moved by sum_i a_i Delta r_i (eq. 7.1):
+//   zmp_min <= R(theta_k)^T (z_k - sum_i a_i Delta r_i) <= zmp_max,
+//   zref_k -> zref_k + sum_i a_i Delta r_i,
+// and the objective gains sum_i (mu_i/2)|s_i|^2, with shift_min_i <= s_i <= shift_max_i.
 
+#include <array>
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
@@ -48,6 +57,26 @@ struct InitialState {
   }
 };
 
+/// One footstep whose position the QP may adapt (eq. 7.1-7.3).
+struct FootstepVariable {
+  double weight = 1000.0;  ///< mu_i > 0: the objective gains (mu_i/2)|s_i|^2
+  double theta = 0.0;      ///< the footstep's angle: the frame of s_i and of its bounds [rad]
+  /// Kinematic limits on s_i around the planned position; each range must contain 0
+  /// (the planned footstep is feasible). Infinite limits are allowed.
+  Vector2 shift_min = Vector2::Constant(-0.1);
+  Vector2 shift_max = Vector2::Constant(0.1);
+
+  Vector2 world_shift(const Vector2& s) const;  ///< Delta r = R(theta) s
+};
+
+/// Which footstep variable moves a sample's support, and by which share of its shift
+/// (1 in single support; the interpolation fraction in a double support between feet).
+struct FootstepShare {
+  int index = -1;      ///< into Problem::footsteps; -1: none
+  double share = 0.0;  ///< in (0, 1] when index >= 0
+};
+inline constexpr int kMaxFootstepsPerSample = 2;
+
 struct PreviewSample {
   double T = 0.02;      ///< length of the interval ending at this sample [s], > 0
   double h = 0.0;       ///< c^z / g at this sample [s^2], > 0
@@ -55,14 +84,27 @@ struct PreviewSample {
   Vector2 zmp_ref = Vector2::Zero();
   Vector2 zmp_min = Vector2::Constant(-1.0);  ///< lower bounds on R(theta)^T z
   Vector2 zmp_max = Vector2::Constant(1.0);   ///< upper bounds on R(theta)^T z
+  /// The footstep variables that move this sample's support (unused entries: index -1).
+  std::array<FootstepShare, kMaxFootstepsPerSample> footsteps{};
 };
 
 struct Problem {
   Weights weights;
   InitialState initial;
   std::vector<PreviewSample> preview;  ///< sample k = 1..N is preview[k-1]
+  std::vector<FootstepVariable> footsteps;  ///< optional; empty: the footsteps are fixed
 
   int size() const { return static_cast<int>(preview.size()); }
+  int footstep_count() const { return static_cast<int>(footsteps.size()); }
+  /// sum_i a_i Delta r_i for sample k (1..N), world frame, for shifts s (column i: s_i).
+  template <typename Shifts>
+  Vector2 support_shift(int k, const Shifts& s) const {
+    Vector2 d = Vector2::Zero();
+    for (const FootstepShare& f : preview[static_cast<std::size_t>(k - 1)].footsteps)
+      if (f.index >= 0)
+        d += f.share * footsteps[static_cast<std::size_t>(f.index)].world_shift(s.col(f.index));
+    return d;
+  }
   /// The dynamics of the interval from sample k to k+1, k = 0..N-1.
   SampleDynamics dynamics(int k) const {
     const double h_now = k == 0 ? initial.h : preview[k - 1].h;
@@ -83,6 +125,7 @@ struct ProblemError {
 /// docs/formulation.md, Sec. 2.3).
 struct ProblemLimits {
   int max_samples = 100000;
+  int max_footsteps = 1000;               ///< footstep variables per problem
   double min_T = 1e-5, max_T = 10.0;      ///< [s]
   double min_h = 1e-5, max_h = 10.0;      ///< [s^2] (c^z / g)
   /// |T^3/6 - h T| must exceed this times max(T^3/6, h T): the ZMP must be controllable

@@ -18,14 +18,23 @@ struct Solution {
   /// Column k-1: mu_k, the multiplier of the bounds on R(theta_k)^T z_k; positive when the
   /// lower bound is active, negative when the upper one is, zero when neither is.
   Eigen::Matrix<double, 2, Eigen::Dynamic> bound_multiplier;
+  /// Column i: s_i, the shift of footstep variable i in its own frame (eq. 7.1); the world
+  /// shift is Problem::footsteps[i].world_shift(s_i). Empty without footstep variables.
+  Eigen::Matrix<double, 2, Eigen::Dynamic> footstep_shift;
+  /// Column i: nu_i, the multiplier of shift_min_i <= s_i <= shift_max_i (same signs as
+  /// bound_multiplier).
+  Eigen::Matrix<double, 2, Eigen::Dynamic> footstep_multiplier;
 
-  void resize(int n) {
+  void resize(int n, int footsteps = 0) {
     jerk.setZero(2, n);
     state.setZero(6, n);
     dynamics_multiplier.setZero(6, n);
     bound_multiplier.setZero(2, n);
+    footstep_shift.setZero(2, footsteps);
+    footstep_multiplier.setZero(2, footsteps);
   }
   int size() const { return static_cast<int>(state.cols()); }
+  int footstep_count() const { return static_cast<int>(footstep_shift.cols()); }
   Vector2 zmp(int k) const { return {state(0, k - 1), state(3, k - 1)}; }
   Vector2 velocity(int k) const { return {state(1, k - 1), state(4, k - 1)}; }
   Vector2 acceleration(int k) const { return {state(2, k - 1), state(5, k - 1)}; }

@@ -27,8 +27,21 @@ enum class BoundState : std::int8_t { free = 0, lower = 1, upper = 2 };
 /// fixed. Carried from one control step to the next to hot-start the active-set solver.
 struct ActiveSet {
   std::vector<BoundState> state;  ///< 2 per sample: [2*(k-1)] axis x, [2*(k-1)+1] axis y
+  /// The shift bounds of the footstep variables: [2*i + a] for footstep i, axis a of its
+  /// frame. Empty, or 2 per footstep variable of the problem (else ignored by a hot start).
+  std::vector<BoundState> footstep_state;
 
-  void reset(int n) { state.assign(2 * static_cast<std::size_t>(n), BoundState::free); }
+  void reset(int n, int footsteps = 0) {
+    state.assign(2 * static_cast<std::size_t>(n), BoundState::free);
+    footstep_state.assign(2 * static_cast<std::size_t>(footsteps), BoundState::free);
+  }
+  int footsteps() const { return static_cast<int>(footstep_state.size() / 2); }
+  BoundState& footstep(int i, int axis) {
+    return footstep_state[2 * static_cast<std::size_t>(i) + axis];
+  }
+  BoundState footstep(int i, int axis) const {
+    return footstep_state[2 * static_cast<std::size_t>(i) + axis];
+  }
   int samples() const { return static_cast<int>(state.size() / 2); }
   BoundState& at(int k, int axis) { return state[2 * static_cast<std::size_t>(k - 1) + axis]; }
   BoundState at(int k, int axis) const {
@@ -37,7 +50,11 @@ struct ActiveSet {
   int count() const;
   /// The active set of the next control step: sample k takes the state of sample
   /// k + shift, the last samples become free; keeps n samples. Allocates only if n grows.
+  /// The footstep states are kept (see drop_footsteps).
   void shift(int shift, int n);
+  /// When the first `count` footstep variables are gone (their feet landed): footstep i
+  /// takes the state of i + count; keeps `footsteps` entries, new ones free.
+  void drop_footsteps(int count, int footsteps);
 };
 
 /// Solver statistics, common to all solvers (fields a solver does not use stay zero).

@@ -150,11 +150,16 @@ int WalkPlan::phase_at(Tick t) const {
   return static_cast<int>(it - phases_.begin()) - 1;
 }
 
-Rectangle WalkPlan::support(int phase, Tick t) const {
+double WalkPlan::fraction(int phase, Tick t) const {
   const Phase& p = phases_[phase];
   const double duration = static_cast<double>(p.end - p.start);
   const double tau = std::clamp(static_cast<double>(t - p.start) / duration, 0.0, 1.0);
-  const double s = p.s_start + tau * (p.s_end - p.s_start);
+  return p.s_start + tau * (p.s_end - p.s_start);
+}
+
+Rectangle WalkPlan::support(int phase, Tick t) const {
+  const Phase& p = phases_[phase];
+  const double s = fraction(phase, t);
   const Footstep& a = footsteps_[p.from];
   const Footstep& b = footsteps_[p.to];
   return interpolate_support(a.position(), a.theta, b.position(), b.theta,
@@ -194,28 +199,57 @@ void WalkPlan::move_footstep(int index, const Footstep& pose, bool carry) {
   if (index < 2 || index >= n)
     throw std::invalid_argument("move_footstep: index " + std::to_string(index) +
                                 " out of range [2, " + std::to_string(n - 1) + "]");
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta))
+    throw std::invalid_argument("move_footstep: footsteps[" + std::to_string(index) +
+                                "]: pose not finite");
+  // Validate first (the angle rules of unwrap_angles), then change in place.
+  auto too_far = [&](int i, double delta) {
+    return std::invalid_argument("footsteps[" + std::to_string(i) + "].theta: differs from " +
+                                 "footsteps[" + std::to_string(i - 1) + "] by " + num(delta) +
+                                 " rad, must be less than pi/2");
+  };
+  const double before = wrap_angle(pose.theta - footsteps_[index - 1].theta);
+  if (std::fabs(before) >= kPi / 2.0) throw too_far(index, before);
+  // Unwrapped (pose.theta itself when it already is, so that an unchanged angle stays so).
+  const double theta = std::fabs(pose.theta - footsteps_[index - 1].theta) < kPi / 2.0
+                           ? pose.theta
+                           : footsteps_[index - 1].theta + before;
+  double after = 0.0;
+  if (!carry && index + 1 < n) {
+    after = wrap_angle(footsteps_[index + 1].theta - theta);
+    if (std::fabs(after) >= kPi / 2.0) throw too_far(index + 1, after);
+  }
   const Footstep old = footsteps_[index];
-  const double dtheta = pose.theta - old.theta;
-  const Eigen::Matrix2d r = rotation(dtheta);
-  std::vector<Footstep> moved = footsteps_;
-  moved[index].x = pose.x;
-  moved[index].y = pose.y;
-  moved[index].theta = pose.theta;
-  if (carry) {
+  const double dtheta = theta - old.theta;
+  footsteps_[index].x = pose.x;
+  footsteps_[index].y = pose.y;
+  footsteps_[index].theta = theta;
+  if (carry) {  // the same rigid motion for every later footstep
+    const Eigen::Matrix2d r = rotation(dtheta);
     for (int j = index + 1; j < n; ++j) {
-      const Vector2 p = pose.position() + r * (footsteps_[j].position() - old.position());
-      moved[j].x = p.x();
-      moved[j].y = p.y();
-      moved[j].theta = footsteps_[j].theta + dtheta;
+      Footstep& f = footsteps_[j];
+      const Vector2 p = pose.position() + r * (f.position() - old.position());
+      f.x = p.x();
+      f.y = p.y();
+      f.theta += dtheta;
     }
+  } else if (index + 1 < n) {  // keep the later angles unwrapped (a multiple of 2 pi)
+    const double turn = theta + after - footsteps_[index + 1].theta;
+    if (turn != 0.0)
+      for (int j = index + 1; j < n; ++j) footsteps_[j].theta += turn;
   }
-  std::swap(moved, footsteps_);
-  try {
-    unwrap_angles();
-  } catch (...) {
-    std::swap(moved, footsteps_);  // leave the plan unchanged
-    throw;
-  }
+}
+
+void WalkPlan::set_position(int index, const Vector2& position) {
+  const int n = static_cast<int>(footsteps_.size());
+  if (index < 0 || index >= n)
+    throw std::invalid_argument("set_position: index " + std::to_string(index) +
+                                " out of range [0, " + std::to_string(n - 1) + "]");
+  if (!position.allFinite())
+    throw std::invalid_argument("set_position: footsteps[" + std::to_string(index) +
+                                "]: position not finite");
+  footsteps_[index].x = position.x();
+  footsteps_[index].y = position.y();
 }
 
 std::vector<Footstep> generate_footsteps(const FootstepGenerator& g) {

@@ -1,6 +1,7 @@
 #include "zmpc/walking/preview.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -15,8 +16,9 @@ const char* to_string(FirstSample first) {
   return first == FirstSample::regular ? "regular" : "control";
 }
 
-PreviewBuilder::PreviewBuilder(const PreviewSettings& settings, Tick control_period)
-    : settings_(settings), control_period_(control_period) {
+PreviewBuilder::PreviewBuilder(const PreviewSettings& settings, Tick control_period,
+                               const FootstepAdaptation& adaptation)
+    : settings_(settings), adaptation_(adaptation), control_period_(control_period) {
   if (settings.samples < 1)
     throw std::invalid_argument("preview.samples = " + std::to_string(settings.samples) +
                                 ": must be >= 1");
@@ -27,6 +29,19 @@ PreviewBuilder::PreviewBuilder(const PreviewSettings& settings, Tick control_per
     throw std::invalid_argument("preview.period = " + std::to_string(settings.period) +
                                 " us: must be a positive multiple of the control period (" +
                                 std::to_string(control_period) + " us)");
+  if (adaptation.enabled) {
+    const FootstepAdaptation& a = adaptation;
+    if (!(a.weight > 0.0) || !std::isfinite(a.weight))
+      throw std::invalid_argument("adaptation.weight = " + std::to_string(a.weight) +
+                                  ": must be positive");
+    for (int k = 0; k < 2; ++k)
+      if (!(a.shift_min(k) <= 0.0 && a.shift_max(k) >= 0.0))
+        throw std::invalid_argument("adaptation.shift: [" + std::to_string(a.shift_min(k)) +
+                                    ", " + std::to_string(a.shift_max(k)) +
+                                    "]: must contain 0");
+    if (a.max_footsteps < 0 || a.freeze_before < 0)
+      throw std::invalid_argument("adaptation: footsteps and freeze_before must be >= 0");
+  }
   times_.resize(static_cast<std::size_t>(settings.samples));
   phases_.resize(static_cast<std::size_t>(settings.samples));
 }
@@ -102,7 +117,52 @@ void PreviewBuilder::build(const WalkPlan& plan, const HeightProfile& height, Ti
     s.zmp_min = r.lower_bound();
     s.zmp_max = r.upper_bound();
     phases_[k] = phase;
+    s.footsteps = {};
     previous = t;
+  }
+  first_variable_ = 0;
+  variable_count_ = 0;
+  problem.footsteps.clear();
+  if (adaptation_.enabled) add_footstep_variables(plan, now, problem);
+}
+
+void PreviewBuilder::add_footstep_variables(const WalkPlan& plan, Tick now, Problem& problem) {
+  // The unfrozen footsteps: first .. (freeze times increase with the index).
+  const int count = static_cast<int>(plan.footsteps().size());
+  int first = 2;
+  while (first < count && now >= adaptation_.freeze_time(plan, first)) ++first;
+  int last = first - 1;  // the last one the window uses
+  for (int phase : phases_) last = std::max(last, plan.phases()[phase].to);
+  if (adaptation_.max_footsteps > 0) last = std::min(last, first + adaptation_.max_footsteps - 1);
+  first_variable_ = first;
+  variable_count_ = std::max(0, last - first + 1);
+  if (variable_count_ == 0) return;
+  problem.footsteps.resize(static_cast<std::size_t>(variable_count_));
+  for (int v = 0; v < variable_count_; ++v) {
+    FootstepVariable& f = problem.footsteps[static_cast<std::size_t>(v)];
+    f.weight = adaptation_.weight;
+    f.theta = plan.footsteps()[static_cast<std::size_t>(first + v)].theta;
+    f.shift_min = adaptation_.shift_min;
+    f.shift_max = adaptation_.shift_max;
+  }
+  auto variable = [&](int footstep) {
+    return footstep >= first && footstep <= last ? footstep - first : -1;
+  };
+  for (int k = 0; k < settings_.samples; ++k) {
+    const int phase = phases_[static_cast<std::size_t>(k)];
+    const Phase& p = plan.phases()[phase];
+    auto& shares = problem.preview[static_cast<std::size_t>(k)].footsteps;
+    int j = 0;
+    if (p.from == p.to) {  // single support (or a degenerate double): all of it
+      const int v = variable(p.from);
+      if (v >= 0) shares[j++] = {v, 1.0};
+      continue;
+    }
+    // (W3.1): the centre is (1-s) p_A + s p_B.
+    const double s = plan.fraction(phase, times_[static_cast<std::size_t>(k)]);
+    const int va = variable(p.from), vb = variable(p.to);
+    if (va >= 0 && 1.0 - s > 0.0) shares[j++] = {va, 1.0 - s};
+    if (vb >= 0 && s > 0.0) shares[j++] = {vb, s};
   }
 }
 

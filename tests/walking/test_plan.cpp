@@ -227,6 +227,41 @@ TEST(WalkPlan, MovingAFootstepCarriesTheRestOfThePlan) {
   EXPECT_DOUBLE_EQ(plan.footsteps()[3].y, before[3].y - 0.05);  // unchanged by the throw
 }
 
+TEST(WalkPlan, SetPositionMovesOneFootstepOnly) {
+  FootstepGenerator g;
+  g.turn = 0.2;
+  WalkPlan plan(generate_footsteps(g), timing(), FootGeometry{});
+  const std::vector<Footstep> before = plan.footsteps();
+  plan.set_position(4, Vector2(1.0, -2.0));
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_EQ(plan.footsteps()[i].theta, before[i].theta);
+    if (i == 4) continue;
+    EXPECT_EQ(plan.footsteps()[i].x, before[i].x);
+    EXPECT_EQ(plan.footsteps()[i].y, before[i].y);
+  }
+  EXPECT_EQ(plan.footsteps()[4].position(), Vector2(1.0, -2.0));
+  EXPECT_THROW(plan.set_position(99, Vector2::Zero()), std::invalid_argument);
+  EXPECT_THROW(plan.set_position(4, Vector2(NAN, 0.0)), std::invalid_argument);
+  // move_footstep with an unchanged angle and carry: a pure translation of the rest.
+  WalkPlan carried(generate_footsteps(g), timing(), FootGeometry{});
+  Footstep f = carried.footsteps()[3];
+  f.x += 0.05;
+  f.y -= 0.02;
+  carried.move_footstep(3, f, true);
+  for (std::size_t i = 3; i < before.size(); ++i) {
+    EXPECT_EQ(carried.footsteps()[i].theta, before[i].theta) << i;
+    EXPECT_NEAR(carried.footsteps()[i].x, before[i].x + 0.05, 1e-15) << i;
+    EXPECT_NEAR(carried.footsteps()[i].y, before[i].y - 0.02, 1e-15) << i;
+  }
+  // Without carry, a turned footstep keeps the next one unwrapped within pi.
+  WalkPlan turned(generate_footsteps(g), timing(), FootGeometry{});
+  Footstep t = turned.footsteps()[3];
+  t.theta += 2 * kPi;  // the same angle
+  turned.move_footstep(3, t, false);
+  EXPECT_NEAR(turned.footsteps()[3].theta, before[3].theta, 1e-12);
+  EXPECT_NEAR(turned.footsteps()[4].theta, before[4].theta, 1e-12);
+}
+
 TEST(WalkPlan, RejectsBadPlans) {
   FootstepGenerator g;
   std::vector<Footstep> f = generate_footsteps(g);

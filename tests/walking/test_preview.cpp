@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -168,6 +169,127 @@ TEST(PreviewBuilder, RejectsBadSettings) {
   EXPECT_THROW(PreviewBuilder({75, 25000, Sampling::uniform, FirstSample::regular}, 20000),
                std::invalid_argument);
   EXPECT_THROW(PreviewBuilder({75, 20000, Sampling::uniform, FirstSample::regular}, 0),
+               std::invalid_argument);
+}
+
+// Footstep adaptation: the shares. The shifted rectangle of every sample, sum_i a_ki Delta r_i
+// added to its reference and (in its frame) to its bounds, must be exactly the rectangle of
+// the plan whose feet were moved by Delta r_i (W3.1 is affine in the positions).
+TEST(PreviewBuilder, FootstepSharesMoveTheRectangleWithTheFeet) {
+  const WalkPlan plan = make_plan(700000, 100000, 0.25);  // turning: the frames matter
+  const HeightProfile height(0.8);
+  FootstepAdaptation a;
+  a.enabled = true;
+  a.shift_min = Vector2(-0.15, -0.1);
+  a.shift_max = Vector2(0.15, 0.1);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int with_variables = 0, double_shares = 0;
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(::testing::Message() << to_string(c.sampling) << "/" << to_string(c.first)
+                                      << " dt " << c.dt << " T " << c.period);
+    PreviewBuilder adaptive({c.samples, c.period, c.sampling, c.first}, c.dt, a);
+    PreviewBuilder fixed({c.samples, c.period, c.sampling, c.first}, c.dt);
+    for (Tick now = 0; now <= plan.end() + 500000; now += 9 * c.dt) {
+      SCOPED_TRACE(::testing::Message() << "now " << now);
+      Problem p, q;
+      adaptive.build(plan, height, now, CoMState{}, p);
+      ASSERT_TRUE(check_problem(p).ok) << check_problem(p).message;
+      const int m = p.footstep_count(), first = adaptive.first_variable();
+      ASSERT_EQ(m, adaptive.variable_count());
+      // The variables: every footstep from the first not landed to the last the window uses.
+      int expected_first = 2;
+      while (expected_first < static_cast<int>(plan.footsteps().size()) &&
+             plan.landing(expected_first) <= now)
+        ++expected_first;
+      int last_used = -1;
+      for (int phase : adaptive.phases()) last_used = std::max(last_used, plan.phases()[phase].to);
+      EXPECT_EQ(first, expected_first);
+      EXPECT_EQ(m, std::max(0, last_used - expected_first + 1));
+      if (m > 0) ++with_variables;
+      // Random shifts within the limits; the plan with the feet moved by them.
+      Eigen::Matrix<double, 2, Eigen::Dynamic> shifts(2, m);
+      WalkPlan moved = plan;
+      for (int v = 0; v < m; ++v) {
+        const Footstep& f = plan.footsteps()[first + v];
+        EXPECT_EQ(p.footsteps[v].theta, f.theta);
+        EXPECT_EQ(p.footsteps[v].shift_min, a.shift_min);
+        EXPECT_EQ(p.footsteps[v].weight, a.weight);
+        shifts.col(v) = Vector2(0.15 * unit(rng), 0.1 * unit(rng));
+        moved.set_position(first + v, f.position() + p.footsteps[v].world_shift(shifts.col(v)));
+      }
+      fixed.build(moved, height, now, CoMState{}, q);
+      EXPECT_EQ(q.footstep_count(), 0);
+      for (int k = 1; k <= p.size(); ++k) {
+        const PreviewSample& ps = p.preview[k - 1];
+        const PreviewSample& qs = q.preview[k - 1];
+        SCOPED_TRACE(::testing::Message() << "sample " << k);
+        EXPECT_EQ(qs.footsteps[0].index, -1);
+        const Phase& ph = plan.phases()[adaptive.phases()[k - 1]];
+        int used = 0;
+        for (const FootstepShare& f : ps.footsteps) {
+          if (f.index < 0) continue;
+          ++used;
+          const int footstep = first + f.index;
+          EXPECT_TRUE(footstep == ph.from || footstep == ph.to);
+          if (ph.kind == PhaseKind::single_support) {
+            EXPECT_EQ(f.share, 1.0);
+          }
+        }
+        if (used == 2) ++double_shares;
+        const Vector2 d = p.support_shift(k, shifts);
+        EXPECT_LE((ps.zmp_ref + d - qs.zmp_ref).lpNorm<Eigen::Infinity>(), 1e-14);
+        EXPECT_NEAR(ps.theta, qs.theta, 1e-14);
+        const Vector2 local = Eigen::Rotation2Dd(ps.theta).inverse() * d;
+        EXPECT_LE((ps.zmp_min + local - qs.zmp_min).lpNorm<Eigen::Infinity>(), 1e-14);
+        EXPECT_LE((ps.zmp_max + local - qs.zmp_max).lpNorm<Eigen::Infinity>(), 1e-14);
+      }
+    }
+  }
+  EXPECT_GT(with_variables, 50);
+  EXPECT_GT(double_shares, 10);  // double supports between two adaptable feet were seen
+}
+
+TEST(PreviewBuilder, FootstepsFreezeBeforeLandingAndAreCounted) {
+  const WalkPlan plan = make_plan(700000, 100000);
+  FootstepAdaptation a;
+  a.enabled = true;
+  a.freeze_before = 200000;
+  PreviewBuilder b({75, 20000, Sampling::uniform, FirstSample::regular}, 20000, a);
+  Problem p;
+  // Footstep 3 lands at the end of the single support on 2.
+  const Tick land = plan.landing(3);
+  b.build(plan, HeightProfile(0.8), land - 220000, CoMState{}, p);
+  EXPECT_EQ(b.first_variable(), 3);
+  b.build(plan, HeightProfile(0.8), land - 200000, CoMState{}, p);
+  EXPECT_EQ(b.first_variable(), 4);
+  EXPECT_TRUE(check_problem(p).ok);
+  // A frozen footstep's samples have no share.
+  for (int k = 0; k < p.size(); ++k)
+    for (const FootstepShare& f : p.preview[k].footsteps)
+      if (f.index >= 0) EXPECT_GE(b.first_variable() + f.index, 4);
+  // At most max_footsteps variables.
+  a.freeze_before = 0;
+  a.max_footsteps = 1;
+  PreviewBuilder one({75, 20000, Sampling::uniform, FirstSample::regular}, 20000, a);
+  for (Tick now = 0; now < plan.end(); now += 20000) {
+    one.build(plan, HeightProfile(0.8), now, CoMState{}, p);
+    EXPECT_LE(p.footstep_count(), 1);
+    EXPECT_TRUE(check_problem(p).ok);
+  }
+  // Without adaptation: none, and no shares.
+  PreviewBuilder none({75, 20000, Sampling::uniform, FirstSample::regular}, 20000);
+  none.build(plan, HeightProfile(0.8), land - 300000, CoMState{}, p);
+  EXPECT_EQ(p.footstep_count(), 0);
+  for (int k = 0; k < p.size(); ++k) EXPECT_EQ(p.preview[k].footsteps[0].index, -1);
+  // Bad settings.
+  FootstepAdaptation bad = a;
+  bad.shift_min.x() = 0.01;
+  EXPECT_THROW(PreviewBuilder({75, 20000, Sampling::uniform, FirstSample::regular}, 20000, bad),
+               std::invalid_argument);
+  bad = a;
+  bad.weight = 0.0;
+  EXPECT_THROW(PreviewBuilder({75, 20000, Sampling::uniform, FirstSample::regular}, 20000, bad),
                std::invalid_argument);
 }
 

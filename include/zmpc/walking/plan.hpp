@@ -113,6 +113,9 @@ class WalkPlan {
   /// The ZMP support rectangle (safety margin applied) in force at t.
   Rectangle support(Tick t) const { return support(phase_at(t), t); }
   Rectangle support(int phase, Tick t) const;
+  /// The interpolation fraction s of `phase` at t (clamped to the phase): the support is
+  /// the rectangle between footsteps `from` and `to` at s, (W3.1); 0 in single support.
+  double fraction(int phase, Tick t) const;
   /// The full foot rectangle (no margin) of footstep i.
   Rectangle foot_rectangle(int i) const;
   Contacts contacts(Tick t) const;
@@ -122,8 +125,14 @@ class WalkPlan {
 
   /// Footstep adaptation: moves footstep `index` (>= 2, not yet landed in the caller's
   /// view) to `pose`; with `carry`, every later footstep undergoes the same rigid motion,
-  /// so the rest of the plan is moved with it. Sides are kept.
+  /// so the rest of the plan is moved with it. Sides are kept. Throws std::invalid_argument
+  /// (the plan unchanged) for a bad index, a non-finite pose or an angle pi/2 or more from a
+  /// neighbour's. In place: allocates nothing (the control loop calls it).
   void move_footstep(int index, const Footstep& pose, bool carry);
+  /// Moves footstep `index` (any) to `position`, its angle and the rest of the plan kept.
+  /// O(1), no allocation. Throws std::invalid_argument for a bad index or a non-finite
+  /// position.
+  void set_position(int index, const Vector2& position);
 
  private:
   void unwrap_angles();

@@ -14,6 +14,13 @@
 //            next N of these boundaries after now (first_sample = regular), or now + dt and
 //            then the next N - 1 boundaries after it (first_sample = control).
 // With first_sample = control, the ZMP at every control step is a constrained sample.
+//
+// Footstep adaptation (paper Sec. IV-C; docs/walking.md, Sec. 11): every footstep of the
+// window that has not frozen (landed, or is within freeze_before of landing) gets a
+// FootstepVariable (theta: its angle in the plan given), and each sample its shares: 1 in
+// single support on it; in a double support from A to B at fraction s (W3.1), 1 - s for A
+// and s for B. Since the centre of (W3.1) is (1-s) p_A + s p_B and its angle and size do not
+// depend on the positions, the shifted rectangle is exactly that of the moved feet.
 
 #include <vector>
 
@@ -36,6 +43,23 @@ struct PreviewSettings {
   FirstSample first_sample = FirstSample::regular;
 };
 
+/// Which footsteps the QP may move, and how (the scenario's `adaptation:`, docs/walking.md,
+/// Sec. 11). Disabled: the problems have no footstep variables.
+struct FootstepAdaptation {
+  bool enabled = false;
+  double weight = 1000.0;  ///< mu: the objective gains (mu/2)|s_i|^2
+  /// Kinematic limits on the shift s_i, in the footstep's frame, around its planned
+  /// position (each range contains 0).
+  Vector2 shift_min = Vector2(-0.1, -0.1);
+  Vector2 shift_max = Vector2(0.1, 0.1);
+  int max_footsteps = 0;   ///< the next this many unfrozen footsteps at most; 0: all
+  Tick freeze_before = 0;  ///< a footstep freezes this long before it lands [ticks]
+  bool carry = true;       ///< a landed footstep moves the rest of the plan with it
+
+  /// When footstep i (>= 2) stops being adaptable: landing - freeze_before.
+  Tick freeze_time(const WalkPlan& plan, int i) const { return plan.landing(i) - freeze_before; }
+};
+
 /// The CoM state, per axis (c, cdot, cddot), with c^z given separately by the profile.
 struct CoMState {
   Vector3 x = Vector3::Zero();
@@ -50,10 +74,15 @@ class PreviewBuilder {
   PreviewBuilder() = default;
   /// Throws std::invalid_argument when N < 1, dt <= 0, or T is not a positive multiple of
   /// dt.
-  PreviewBuilder(const PreviewSettings& settings, Tick control_period);
+  PreviewBuilder(const PreviewSettings& settings, Tick control_period,
+                 const FootstepAdaptation& adaptation = {});
 
   /// Fills problem.initial (from the CoM state, at h_0 = c^z(now) / g) and problem.preview
   /// (resized to N: no allocation once it has that size); problem.weights is left alone.
+  /// With adaptation, also problem.footsteps (variable v: footstep first_variable() + v of
+  /// `plan`, shifts relative to its position there) and every sample's shares; else
+  /// problem.footsteps is cleared and the shares are -1. The plan's footstep count bounds
+  /// problem.footsteps: reserve that much to avoid allocation.
   void build(const WalkPlan& plan, const HeightProfile& height, Tick now,
              const CoMState& state, Problem& problem);
   /// The sample end times t_1..t_N alone.
@@ -63,11 +92,19 @@ class PreviewBuilder {
   const std::vector<Tick>& times() const { return times_; }
   const std::vector<int>& phases() const { return phases_; }
   const PreviewSettings& settings() const { return settings_; }
+  const FootstepAdaptation& adaptation() const { return adaptation_; }
   Tick control_period() const { return control_period_; }
+  /// Of the last build: the footstep index of footstep variable 0, and how many there are
+  /// (0 without adaptation, or when no unfrozen footstep is in the window).
+  int first_variable() const { return first_variable_; }
+  int variable_count() const { return variable_count_; }
 
  private:
   PreviewSettings settings_;
+  FootstepAdaptation adaptation_;
+  int first_variable_ = 0, variable_count_ = 0;
   Tick control_period_ = 20000;
+  void add_footstep_variables(const WalkPlan& plan, Tick now, Problem& problem);
   std::vector<Tick> times_;
   std::vector<int> phases_;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -76,6 +77,58 @@ Problem straight_walk(int samples, int samples_per_step, double step, double wid
     s.zmp_ref = centre;
     s.zmp_min = centre - Vector2(0.045, 0.025);
     s.zmp_max = centre + Vector2(0.045, 0.025);
+  }
+  return p;
+}
+
+Problem with_random_footsteps(Problem p, std::uint64_t seed, int count) {
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  const int n = p.size();
+  count = std::max(count, 0);
+  p.footsteps.clear();
+  for (auto& s : p.preview) s.footsteps = {};
+  if (count == 0 || n == 0) return p;
+
+  // The governed samples: [first, last], 1-based; at least one per footstep when N allows.
+  const int first = n > count ? 1 + static_cast<int>(uniform(0.0, 0.4) * (n - count)) : 1;
+  const int last = unit(rng) < 0.3 ? std::max(first, n - static_cast<int>(uniform(0.0, 0.2) * n))
+                                   : n;
+  const int span = last - first + 1;
+  // Run boundaries: count - 1 distinct cut points in (first, last], sorted.
+  std::vector<int> start(static_cast<std::size_t>(count) + 1, first);
+  start[static_cast<std::size_t>(count)] = last + 1;
+  for (int i = 1; i < count; ++i) {
+    const double at = span * (i + uniform(-0.3, 0.3)) / count;
+    const int ideal = first + static_cast<int>(std::lround(at));
+    start[static_cast<std::size_t>(i)] = std::clamp(ideal, first, last + 1);
+  }
+  std::sort(start.begin(), start.end());
+
+  p.footsteps.resize(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const int a = start[static_cast<std::size_t>(i)], b = start[static_cast<std::size_t>(i) + 1];
+    FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
+    const int mid = std::clamp((a + b) / 2, 1, n);
+    f.theta = p.preview[static_cast<std::size_t>(mid - 1)].theta + uniform(-0.2, 0.2);
+    f.weight = std::pow(10.0, uniform(1.0, 4.0));
+    for (int axis = 0; axis < 2; ++axis) {
+      f.shift_min(axis) = -uniform(0.02, 0.3);
+      f.shift_max(axis) = uniform(0.02, 0.3);
+    }
+    // A double support at the start of the run, in about half of the runs.
+    const int ds = unit(rng) < 0.5 ? std::min(b - a, 1 + static_cast<int>(uniform(0.0, 4.0))) : 0;
+    for (int k = a; k < b; ++k) {
+      auto& shares = p.preview[static_cast<std::size_t>(k - 1)].footsteps;
+      if (k - a < ds) {
+        const double t = (k - a + 1.0) / (ds + 1.0);  // in (0, 1)
+        shares[0] = {i, t};
+        if (i > 0) shares[1] = {i - 1, 1.0 - t};
+      } else {
+        shares[0] = {i, 1.0};
+      }
+    }
   }
   return p;
 }

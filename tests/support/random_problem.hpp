@@ -25,4 +25,12 @@ Problem random_problem(std::uint64_t seed, const RandomProblemOptions& options =
 Problem straight_walk(int samples, int samples_per_step = 8, double step = 0.1,
                       double width = 0.1, double T = 0.1, int offset = 0);
 
+/// p with `count` random footstep variables (Sec. IV-C; docs/formulation.md, Sec. 7): from a
+/// random sample on, footstep i governs a contiguous run of samples (share 1), the runs in
+/// order; the first samples of a run are sometimes a double support, shares (1 - t, t) with
+/// the previous footstep (or t alone after the fixed support), t rising. theta_i is the
+/// run's sample angle +-0.2 rad, mu_i in [10, 1e4] (log-uniform), each bound in
+/// +-[0.02, 0.3]. The samples after the last run stay fixed, sometimes. count = 0 returns p.
+Problem with_random_footsteps(Problem p, std::uint64_t seed, int count);
+
 }  // namespace zmpc::test

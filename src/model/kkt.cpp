@@ -108,7 +108,7 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
       }
     }
   }
-  // Stationarity in s_i, eq. (7.4): mu_i s_i + sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k) - nu_i
+  // Stationarity in s_i, eq. (7.3): mu_i s_i + sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k) - nu_i
   // with e_k = z_k - zref_k - shift_k; one pass over the samples per footstep (O(N m), no
   // allocation: solvers call this inside solve()).
   for (int i = 0; i < m; ++i) {

@@ -12,9 +12,18 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Cholesky>
+
 #include "zmpc/solvers/schur.hpp"
 
 namespace zmpc {
+namespace {
+using Matrix2 = Eigen::Matrix2d;
+constexpr int kMaxShiftComponents = 2 * kMaxActiveSetFootsteps;
+using ReducedMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
+                                    kMaxShiftComponents, kMaxShiftComponents>;
+using ReducedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxShiftComponents, 1>;
+}  // namespace
 
 void ActiveSetSettings::validate() const {
   auto bad = [](const char* field, double v, const char* what) {
@@ -41,7 +50,9 @@ void ActiveSetSettings::validate() const {
 struct ActiveSetSolver::Workspace {
   ActiveSetSettings settings;
   int capacity = 0;
+  int footstep_capacity = 0;
   int n = 0;
+  int m = 0;  // footstep variables
 
   // Problem data in the rotated variables (eq. 3.1-3.4), sample k at column k-1.
   Eigen::Matrix2Xd rot;     // (cos, sin) of theta_k
@@ -60,18 +71,49 @@ struct ActiveSetSolver::Workspace {
   Matrix6X lambda;          // multipliers of the dynamics (eq. 5.3)
   ActiveSet working;
 
+  // Footstep variables (docs/formulation.md Sec. 7). Sample k's support moves by
+  // off_k = G_k s in its rotated frame (eq. 7.2); G_k is stored per share: the footstep
+  // index and a R(theta_k)^T R(theta_i), two per sample.
+  Eigen::Matrix2Xd shift, shift_next;    // s, column i
+  Eigen::Matrix2Xd shift_lower, shift_upper;
+  Eigen::VectorXd shift_weight;          // mu_i
+  std::vector<int> share_index;          // [2(k-1) + j]
+  std::vector<Matrix2, Eigen::aligned_allocator<Matrix2>> share_map;
+  Eigen::Matrix2Xd off, off_next;        // G_k s and G_k s_next, column k-1
+  // The EQP as a function of the free shift components (eq. 7.5-7.7): their sensitivity
+  // solves (cbar, u, lambda per component) and the reduced system M delta = -q.
+  std::vector<Matrix6X, Eigen::aligned_allocator<Matrix6X>> sens_cbar, sens_lambda;
+  std::vector<Eigen::Matrix2Xd> sens_u;
+  int free_component[kMaxShiftComponents] = {};
+  ReducedMatrix reduced;
+  ReducedVector reduced_rhs;
+
   BlockTridiagonalSchur schur;
   Solution solution;
   SolveInfo info;
   char message[256] = {};
 
-  explicit Workspace(int cap, const ActiveSetSettings& s) : settings(s), capacity(cap) {
+  Workspace(int cap, int footsteps, const ActiveSetSettings& s)
+      : settings(s), capacity(cap), footstep_capacity(footsteps) {
     rot.resize(2, cap), lower.resize(2, cap), upper.resize(2, cap), ref.resize(2, cap);
     cbar.resize(6, cap), cbar_next.resize(6, cap), u.resize(2, cap), u_next.resize(2, cap);
     rhs.resize(6, cap), lambda.resize(6, cap), y_state.resize(6, cap);
     working.state.reserve(2 * static_cast<std::size_t>(cap));
+    working.footstep_state.reserve(2 * static_cast<std::size_t>(footsteps));
     schur.reserve(cap);
-    solution.resize(cap);
+    solution.resize(cap, footsteps);
+    shift.resize(2, footsteps), shift_next.resize(2, footsteps);
+    shift_lower.resize(2, footsteps), shift_upper.resize(2, footsteps);
+    shift_weight.resize(footsteps);
+    if (footsteps > 0) {
+      share_index.assign(2 * static_cast<std::size_t>(cap), -1);
+      share_map.resize(2 * static_cast<std::size_t>(cap));
+      off.resize(2, cap), off_next.resize(2, cap);
+      const std::size_t c = 2 * static_cast<std::size_t>(footsteps);
+      sens_cbar.assign(c, Matrix6X(6, cap));
+      sens_lambda.assign(c, Matrix6X(6, cap));
+      sens_u.assign(c, Eigen::Matrix2Xd(2, cap));
+    }
   }
 
   Vector2 world_zmp(int k, const Vector6& c) const {  // R_k zbar
@@ -87,14 +129,23 @@ struct ActiveSetSolver::Workspace {
   static int component(int axis) { return 3 * axis; }  // zbar_axis inside cbar
 
   void load(const Problem& p);
+  void compute_offsets(const Eigen::Matrix2Xd& s_value, Eigen::Matrix2Xd& out) const;
+  // G_k column c (shift component c = 2 i + axis) for sample k.
+  Vector2 share_column(int k, int c) const;
   double regularization_weight(const Weights& w) const {
     return settings.regularization * std::min({w.zmp, w.velocity, w.jerk});
   }
   void set_stage_weights(int k);
   void feasible_start(const Solution* guess);
-  double solve_eqp();  // returns the relative dynamics defect left
-  double dynamics_defect();
-  void apply_correction();
+  void fill_y(const Eigen::Matrix2Xd* offsets);
+  void fill_y_sensitivity(int c);
+  // The EQP for the y in y_state: into (c, uu, lam); homogeneous: x0 = 0 (a sensitivity).
+  // Returns the relative dynamics defect left.
+  double solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam);
+  bool solve_eqp_with_footsteps(double& defect);
+  double dynamics_defect(bool homogeneous, const Matrix6X& c, const Eigen::Matrix2Xd& uu);
+  void apply_correction(Matrix6X& c, Eigen::Matrix2Xd& uu);
+  double shift_multiplier(int c, double* scale = nullptr) const;
   Vector6 lagrangian_gradient(const Matrix6X& l, int k) const;
   double multiplier(int k, int axis) const;
   SolveStatus run();
@@ -123,6 +174,47 @@ void ActiveSetSolver::Workspace::load(const Problem& p) {
     st.cos_theta = cs, st.sin_theta = sn;
     st.d_jerk.setConstant(1.0 / w.jerk);
   }
+  m = p.footstep_count();
+  for (int i = 0; i < m; ++i) {
+    const FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
+    shift_weight(i) = f.weight;
+    shift_lower.col(i) = f.shift_min;
+    shift_upper.col(i) = f.shift_max;
+  }
+  if (m == 0) return;
+  for (int k = 1; k <= n; ++k) {
+    const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
+    for (int j = 0; j < kMaxFootstepsPerSample; ++j) {
+      const std::size_t e = 2 * static_cast<std::size_t>(k - 1) + static_cast<std::size_t>(j);
+      const FootstepShare& f = q.footsteps[static_cast<std::size_t>(j)];
+      share_index[e] = f.index;
+      if (f.index < 0) continue;
+      const double d = p.footsteps[static_cast<std::size_t>(f.index)].theta - q.theta;
+      share_map[e] << std::cos(d), -std::sin(d), std::sin(d), std::cos(d);  // R_k^T R_i
+      share_map[e] *= f.share;
+    }
+  }
+}
+
+void ActiveSetSolver::Workspace::compute_offsets(const Eigen::Matrix2Xd& s_value,
+                                                 Eigen::Matrix2Xd& out) const {
+  for (int k = 1; k <= n; ++k) {
+    Vector2 o = Vector2::Zero();
+    for (int j = 0; j < kMaxFootstepsPerSample; ++j) {
+      const std::size_t e = 2 * static_cast<std::size_t>(k - 1) + static_cast<std::size_t>(j);
+      if (share_index[e] >= 0) o += share_map[e] * s_value.col(share_index[e]);
+    }
+    out.col(k - 1) = o;
+  }
+}
+
+Vector2 ActiveSetSolver::Workspace::share_column(int k, int c) const {
+  Vector2 g = Vector2::Zero();
+  for (int j = 0; j < kMaxFootstepsPerSample; ++j) {
+    const std::size_t e = 2 * static_cast<std::size_t>(k - 1) + static_cast<std::size_t>(j);
+    if (share_index[e] == c / 2) g += share_map[e].col(c % 2);
+  }
+  return g;
 }
 
 // D of cbar_k: zero for a fixed ZMP component (eq. 5.2).
@@ -134,13 +226,30 @@ void ActiveSetSolver::Workspace::set_stage_weights(int k) {
 }
 
 // A feasible point (paper Sec. V-A, eq. 4.1): choose the ZMP of every sample inside its
-// rectangle (on the bound for a fixed component) and solve the dynamics for the jerk.
+// rectangle (on the bound for a fixed component) and solve the dynamics for the jerk. With
+// footstep variables the shifts come first (fixed ones on their bound, free ones from the
+// guess, clamped, else 0) and the rectangles move with them (eq. 7.1).
 void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
+  if (m > 0) {
+    const bool guessed = guess && guess->footstep_count() == m;
+    for (int i = 0; i < m; ++i) {
+      for (int a = 0; a < 2; ++a) {
+        const double lo = shift_lower(a, i), hi = shift_upper(a, i);
+        const BoundState b = working.footstep(i, a);
+        double v = b == BoundState::lower ? lo : b == BoundState::upper ? hi : 0.0;
+        if (b == BoundState::free && guessed && std::isfinite(guess->footstep_shift(a, i)))
+          v = std::min(std::max(guess->footstep_shift(a, i), lo), hi);
+        shift(a, i) = v;
+      }
+    }
+    compute_offsets(shift, off);
+  }
   Vector6 x = x0;
   for (int k = 1; k <= n; ++k) {
     Vector2 zbar;
     for (int a = 0; a < 2; ++a) {
-      const double lo = lower(a, k - 1), hi = upper(a, k - 1);
+      const double o = m > 0 ? off(a, k - 1) : 0.0;
+      const double lo = lower(a, k - 1) + o, hi = upper(a, k - 1) + o, r = ref(a, k - 1) + o;
       double v;
       if (working.at(k, a) == BoundState::lower) v = lo;
       else if (working.at(k, a) == BoundState::upper) v = hi;
@@ -149,9 +258,9 @@ void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
         const Vector2 z = guess->zmp(k);
         v = a == 0 ? cs * z.x() + sn * z.y() : -sn * z.x() + cs * z.y();
         v = std::min(std::max(v, lo), hi);
-        if (!std::isfinite(v)) v = std::min(std::max(ref(a, k - 1), lo), hi);
+        if (!std::isfinite(v)) v = std::min(std::max(r, lo), hi);
       } else if (std::isfinite(lo) && std::isfinite(hi)) v = 0.5 * (lo + hi);
-      else v = std::min(std::max(ref(a, k - 1), lo), hi);
+      else v = std::min(std::max(r, lo), hi);
       zbar(a) = v;
     }
     const Vector6 free_motion = schur.stage(k - 1).dynamics.step(x, Vector2::Zero());
@@ -166,62 +275,146 @@ void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
   }
 }
 
-// The equality-constrained QP on the free variables (eq. 5.2-5.3): with y the minimiser of
-// the objective alone (fixed variables at their bounds), S lambda = E y - e and
-// v = y - D E^T lambda. The result goes to cbar_next, u_next; lambda stays in lambda.
-// Iterative refinement (eq. 5.9): the defect of the dynamics of v is r - S lambda, computed
-// directly from the dynamics; lambda += S^-1 defect until it is at rounding level.
-double ActiveSetSolver::Workspace::solve_eqp() {
+// y of eq. (5.2): the minimiser of the objective alone, fixed variables at their bounds;
+// with footstep variables both move by the offsets G_k s (eq. 7.1).
+void ActiveSetSolver::Workspace::fill_y(const Eigen::Matrix2Xd* offsets) {
   for (int k = 1; k <= n; ++k) {
     auto y = y_state.col(k - 1);
     y.setZero();
     for (int a = 0; a < 2; ++a) {
       const BoundState b = working.at(k, a);
-      y(component(a)) = b == BoundState::lower   ? lower(a, k - 1)
-                        : b == BoundState::upper ? upper(a, k - 1)
-                                                 : ref(a, k - 1);
+      y(component(a)) = (b == BoundState::lower   ? lower(a, k - 1)
+                         : b == BoundState::upper ? upper(a, k - 1)
+                                                  : ref(a, k - 1)) +
+                        (offsets ? (*offsets)(a, k - 1) : 0.0);
     }
   }
+}
+
+// The derivative of y in shift component c: G_k column c on both ZMP components, fixed or
+// free (eq. 7.5).
+void ActiveSetSolver::Workspace::fill_y_sensitivity(int c) {
+  for (int k = 1; k <= n; ++k) {
+    auto y = y_state.col(k - 1);
+    y.setZero();
+    const Vector2 g = share_column(k, c);
+    y(0) = g.x(), y(3) = g.y();
+  }
+}
+
+// The equality-constrained QP on the free variables (eq. 5.2-5.3): with y the minimiser of
+// the objective alone (fixed variables at their bounds), S lambda = E y - e and
+// v = y - D E^T lambda. Iterative refinement (eq. 5.9): the defect of the dynamics of v is
+// r - S lambda, computed directly from the dynamics; lambda += S^-1 defect until it is at
+// rounding level. homogeneous: e = 0 (x0 = 0), the sensitivity of eq. (7.5).
+double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu,
+                                             Matrix6X& lam) {
   // First pass: v = y (lambda = 0), so the defect is E y - e. Each pass applies the
   // correction -D E^T dlambda to v itself: recomputing v from the whole lambda would cancel
   // its large entries again and lose the digits the refinement gained.
-  cbar_next.leftCols(n) = y_state.leftCols(n);
-  u_next.leftCols(n).setZero();
-  lambda.leftCols(n).setZero();
+  c.leftCols(n) = y_state.leftCols(n);
+  uu.leftCols(n).setZero();
+  lam.leftCols(n).setZero();
   double defect = 0.0, previous = INFINITY;
   for (int pass = 0;; ++pass) {
-    defect = dynamics_defect();  // into rhs
+    defect = dynamics_defect(homogeneous, c, uu);  // into rhs
     // Stop at the tolerance, when out of passes, or when a pass no longer halves it.
     if (pass > 0 && (!(defect > settings.refinement_tolerance) ||
                      pass > settings.refinement_steps || defect > 0.5 * previous))
       break;
     previous = defect;
     schur.solve(rhs.leftCols(n));
-    lambda.leftCols(n) += rhs.leftCols(n);
-    apply_correction();
+    lam.leftCols(n) += rhs.leftCols(n);
+    apply_correction(c, uu);
   }
   return defect;
 }
 
-// rhs_k = A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k of (cbar_next, u_next), world frame;
-// returns its largest entry relative to the magnitude of the terms of sample k, as
-// compute_kkt_residuals measures it.
-double ActiveSetSolver::Workspace::dynamics_defect() {
-  Vector6 prev = x0;
+// The EQP with free shift components (docs/formulation.md Sec. 7.3): the solution is
+// affine in them, v = v_base + sum_c delta_c V_c. One solve at the current shifts, one
+// sensitivity solve per free component, then the small system M delta = -q of the reduced
+// objective (eq. 7.6-7.7), M = mu I + sum w J^T J, positive definite. Results in cbar_next,
+// u_next, lambda, shift_next. Returns false when the reduced system breaks down.
+bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
+  fill_y(&off);
+  defect = solve_eqp(false, cbar_next, u_next, lambda);
+  shift_next.leftCols(m) = shift.leftCols(m);
+  int nf = 0;
+  for (int c = 0; c < 2 * m; ++c)
+    if (working.footstep(c / 2, c % 2) == BoundState::free) free_component[nf++] = c;
+  if (nf == 0) return true;
+  const Vector6 weight = d_free.cwiseInverse();  // the state weights actually minimised
+  for (int j = 0; j < nf; ++j) {
+    const std::size_t c = static_cast<std::size_t>(free_component[j]);
+    fill_y_sensitivity(free_component[j]);
+    defect = std::max(defect, solve_eqp(true, sens_cbar[c], sens_u[c], sens_lambda[c]));
+  }
+  // J_c: the residuals' derivatives (zbar - ref - off, cdot, cddot, u, s); the ZMP residual
+  // of a fixed component does not move (V_c = G_c there).
+  reduced.setZero(nf, nf);
+  reduced_rhs.setZero(nf);
+  for (int k = 1; k <= n; ++k) {
+    Vector6 base = cbar_next.col(k - 1);
+    base(0) -= ref(0, k - 1) + off(0, k - 1);
+    base(3) -= ref(1, k - 1) + off(1, k - 1);
+    for (int j = 0; j < nf; ++j) {
+      const int cj = free_component[j];
+      Vector6 jj = sens_cbar[static_cast<std::size_t>(cj)].col(k - 1);
+      const Vector2 gj = share_column(k, cj);
+      jj(0) -= gj.x(), jj(3) -= gj.y();
+      const Vector6 wj = weight.cwiseProduct(jj);
+      const Vector2 uj = sens_u[static_cast<std::size_t>(cj)].col(k - 1);
+      reduced_rhs(j) += wj.dot(base) + w_jerk * uj.dot(u_next.col(k - 1));
+      for (int l = 0; l <= j; ++l) {
+        const int cl = free_component[l];
+        Vector6 jl = sens_cbar[static_cast<std::size_t>(cl)].col(k - 1);
+        const Vector2 gl = share_column(k, cl);
+        jl(0) -= gl.x(), jl(3) -= gl.y();
+        reduced(j, l) += wj.dot(jl) + w_jerk * uj.dot(sens_u[static_cast<std::size_t>(cl)].col(k - 1));
+      }
+    }
+  }
+  for (int j = 0; j < nf; ++j) {
+    const int c = free_component[j];
+    reduced(j, j) += shift_weight(c / 2);
+    reduced_rhs(j) += shift_weight(c / 2) * shift(c % 2, c / 2);
+    for (int l = 0; l < j; ++l) reduced(l, j) = reduced(j, l);
+  }
+  Eigen::LLT<ReducedMatrix> llt(reduced);
+  if (llt.info() != Eigen::Success) return false;
+  const ReducedVector delta = llt.solve(-reduced_rhs);
+  if (!delta.allFinite()) return false;
+  for (int j = 0; j < nf; ++j) {
+    const int c = free_component[j];
+    const std::size_t cs = static_cast<std::size_t>(c);
+    shift_next(c % 2, c / 2) += delta(j);
+    cbar_next.leftCols(n) += delta(j) * sens_cbar[cs].leftCols(n);
+    u_next.leftCols(n) += delta(j) * sens_u[cs].leftCols(n);
+    lambda.leftCols(n) += delta(j) * sens_lambda[cs].leftCols(n);
+  }
+  return true;
+}
+
+// rhs_k = A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k of (c, uu), world frame (x0 = 0 when
+// homogeneous); returns its largest entry relative to the magnitude of the terms of sample
+// k, as compute_kkt_residuals measures it.
+double ActiveSetSolver::Workspace::dynamics_defect(bool homogeneous, const Matrix6X& c,
+                                                   const Eigen::Matrix2Xd& uu) {
+  Vector6 prev = homogeneous ? Vector6::Zero() : x0;
   double largest = 0.0;
   for (int k = 1; k <= n; ++k) {
-    const Vector6 xk = world(k, cbar_next.col(k - 1));
+    const Vector6 xk = world(k, c.col(k - 1));
     const SampleDynamics& d = schur.stage(k - 1).dynamics;
     double scale = 1.0;
     for (int a = 0; a < 2; ++a) {
       const int o = 3 * a;
-      const double ua = u_next(a, k - 1);
+      const double ua = uu(a, k - 1);
       rhs.col(k - 1).segment<3>(o) = d.step(prev.segment<3>(o), ua) - xk.segment<3>(o);
-      const Vector3 m = prev.segment<3>(o).cwiseAbs();  // |A| |x| + |B| |u|, row by row
+      const Vector3 mg = prev.segment<3>(o).cwiseAbs();  // |A| |x| + |B| |u|, row by row
       const double au = std::abs(ua);
       const double magnitude =
-          std::max(m(0) + d.T * m(1) + std::abs(d.a13) * m(2) + std::abs(d.b1) * au,
-                    std::max(m(1) + d.T * m(2) + d.b2 * au, m(2) + d.T * au));
+          std::max(mg(0) + d.T * mg(1) + std::abs(d.a13) * mg(2) + std::abs(d.b1) * au,
+                    std::max(mg(1) + d.T * mg(2) + d.b2 * au, mg(2) + d.T * au));
       scale = std::max(scale, std::max(magnitude, xk.segment<3>(o).cwiseAbs().maxCoeff()));
     }
     largest = std::max(largest, rhs.col(k - 1).cwiseAbs().maxCoeff() / scale);
@@ -232,11 +425,11 @@ double ActiveSetSolver::Workspace::dynamics_defect() {
 
 // v -= D E^T dlambda, dlambda in rhs: E^T dlambda for cbar_k is
 // Rbar_k^T (-dlambda_k + A_k^T dlambda_{k+1}), for u_{k-1} it is B_{k-1}^T dlambda_k (eq. 5.3).
-void ActiveSetSolver::Workspace::apply_correction() {
+void ActiveSetSolver::Workspace::apply_correction(Matrix6X& c, Eigen::Matrix2Xd& uu) {
   for (int k = 1; k <= n; ++k) {
     const Vector6 g = lagrangian_gradient(rhs, k);
-    cbar_next.col(k - 1) -= schur.stage(k - 1).d_state.cwiseProduct(g);
-    u_next.col(k - 1) -= (1.0 / w_jerk) * schur.stage(k - 1).dynamics.transposed_input(rhs.col(k - 1));
+    c.col(k - 1) -= schur.stage(k - 1).d_state.cwiseProduct(g);
+    uu.col(k - 1) -= (1.0 / w_jerk) * schur.stage(k - 1).dynamics.transposed_input(rhs.col(k - 1));
   }
 }
 
@@ -250,9 +443,29 @@ Vector6 ActiveSetSolver::Workspace::lagrangian_gradient(const Matrix6X& l, int k
   return g;
 }
 
-// mu of a fixed ZMP component: the gradient of the Lagrangian in it, eq. (5.8).
+// mu of a fixed ZMP component: the gradient of the Lagrangian in it, eq. (5.8), the
+// reference moved with the footsteps (eq. 7.1).
 double ActiveSetSolver::Workspace::multiplier(int k, int a) const {
-  return w_zmp * (cbar(component(a), k - 1) - ref(a, k - 1)) + lagrangian_gradient(lambda, k)(component(a));
+  const double o = m > 0 ? off(a, k - 1) : 0.0;
+  return w_zmp * (cbar(component(a), k - 1) - ref(a, k - 1) - o) +
+         lagrangian_gradient(lambda, k)(component(a));
+}
+
+// nu of shift component c = 2 i + a, eq. (7.4): mu_i s_c + sum_k G_k(:, c)^T g_k with g_k the
+// ZMP components of E^T lambda (which equal R_k^T R_k mu_k - w_zmp e_k by stationarity).
+// scale: the magnitude of the summed terms, for the removal test.
+double ActiveSetSolver::Workspace::shift_multiplier(int c, double* scale) const {
+  double nu = shift_weight(c / 2) * shift(c % 2, c / 2);
+  double largest = std::max(1.0, std::abs(nu));
+  for (int k = 1; k <= n; ++k) {
+    const Vector2 g = share_column(k, c);
+    if (g.isZero()) continue;
+    const Vector6 lg = lagrangian_gradient(lambda, k);
+    nu += g.x() * lg(0) + g.y() * lg(3);
+    largest = std::max(largest, std::abs(g.x() * lg(0)) + std::abs(g.y() * lg(3)));
+  }
+  if (scale) *scale = largest;
+  return nu;
 }
 
 SolveStatus ActiveSetSolver::Workspace::run() {
@@ -266,7 +479,14 @@ SolveStatus ActiveSetSolver::Workspace::run() {
       return SolveStatus::numerical_failure;
     }
     dirty = n;
-    const double defect = solve_eqp();
+    double defect = 0.0;
+    if (m == 0) {
+      fill_y(nullptr);
+      defect = solve_eqp(false, cbar_next, u_next, lambda);
+    } else if (!solve_eqp_with_footsteps(defect)) {
+      info.message = "the reduced footstep system lost positive definiteness";
+      return SolveStatus::numerical_failure;
+    }
     if (!(defect <= settings.accuracy_tolerance)) {
       std::snprintf(message, sizeof message,
                     "the dynamics defect %.3g exceeds accuracy_tolerance after refinement: "
@@ -275,27 +495,43 @@ SolveStatus ActiveSetSolver::Workspace::run() {
       info.message = message;
       return SolveStatus::numerical_failure;
     }
+    if (m > 0) compute_offsets(shift_next, off_next);
 
-    // Ratio test (Algorithm 1, step 2): the largest step that keeps the free bounds.
+    // Ratio test (Algorithm 1, step 2): the largest step that keeps the free bounds. With
+    // footsteps the bounded quantity is zbar - off (eq. 7.1), and the free shifts.
     double tau = 1.0;
-    int block_k = 0, block_a = 0;
+    int block_k = 0, block_a = 0, block_shift = -1;
     BoundState block_side = BoundState::free;
+    auto test = [&](double v, double next, double lo, double hi) {
+      const double step = next - v;
+      if (step > settings.step_tolerance && std::isfinite(hi)) {
+        const double t = (hi - v) / step;
+        if (t < tau) return tau = std::max(t, 0.0), BoundState::upper;
+      } else if (step < -settings.step_tolerance && std::isfinite(lo)) {
+        const double t = (lo - v) / step;
+        if (t < tau) return tau = std::max(t, 0.0), BoundState::lower;
+      }
+      return BoundState::free;
+    };
     for (int k = 1; k <= n; ++k) {
       for (int a = 0; a < 2; ++a) {
         if (working.at(k, a) != BoundState::free) continue;
         const int c = component(a);
-        const double v = cbar(c, k - 1), step = cbar_next(c, k - 1) - v;
-        if (step > settings.step_tolerance && std::isfinite(upper(a, k - 1))) {
-          const double t = (upper(a, k - 1) - v) / step;
-          if (t < tau) tau = std::max(t, 0.0), block_k = k, block_a = a, block_side = BoundState::upper;
-        } else if (step < -settings.step_tolerance && std::isfinite(lower(a, k - 1))) {
-          const double t = (lower(a, k - 1) - v) / step;
-          if (t < tau) tau = std::max(t, 0.0), block_k = k, block_a = a, block_side = BoundState::lower;
-        }
+        const double o = m > 0 ? off(a, k - 1) : 0.0, o_next = m > 0 ? off_next(a, k - 1) : 0.0;
+        const BoundState side = test(cbar(c, k - 1) - o, cbar_next(c, k - 1) - o_next,
+                                     lower(a, k - 1), upper(a, k - 1));
+        if (side != BoundState::free) block_k = k, block_a = a, block_side = side;
       }
     }
+    for (int c = 0; c < 2 * m; ++c) {
+      const int i = c / 2, a = c % 2;
+      if (working.footstep(i, a) != BoundState::free) continue;
+      const BoundState side =
+          test(shift(a, i), shift_next(a, i), shift_lower(a, i), shift_upper(a, i));
+      if (side != BoundState::free) block_k = 0, block_shift = c, block_side = side;
+    }
     if (!std::isfinite(tau) || !cbar_next.leftCols(n).allFinite() ||
-        !u_next.leftCols(n).allFinite()) {
+        !u_next.leftCols(n).allFinite() || !shift_next.leftCols(m).allFinite()) {
       info.message = "a non-finite step";
       return SolveStatus::numerical_failure;
     }
@@ -303,22 +539,38 @@ SolveStatus ActiveSetSolver::Workspace::run() {
     if (block_side != BoundState::free) {  // Algorithm 1, step 3: add the blocking bound
       cbar.leftCols(n) += tau * (cbar_next.leftCols(n) - cbar.leftCols(n));
       u.leftCols(n) += tau * (u_next.leftCols(n) - u.leftCols(n));
-      const int c = component(block_a);
-      cbar(c, block_k - 1) = block_side == BoundState::lower ? lower(block_a, block_k - 1)
-                                                             : upper(block_a, block_k - 1);
-      working.at(block_k, block_a) = block_side;
-      set_stage_weights(block_k);
-      dirty = block_k - 1;
+      if (m > 0) {
+        shift.leftCols(m) += tau * (shift_next.leftCols(m) - shift.leftCols(m));
+        if (block_shift >= 0) {
+          const int i = block_shift / 2, a = block_shift % 2;
+          shift(a, i) = block_side == BoundState::lower ? shift_lower(a, i) : shift_upper(a, i);
+          working.footstep(i, a) = block_side;  // S does not change (Sec. 7.3)
+        }
+        compute_offsets(shift, off);
+      }
+      if (block_shift < 0) {
+        const int c = component(block_a);
+        const double o = m > 0 ? off(block_a, block_k - 1) : 0.0;
+        cbar(c, block_k - 1) = o + (block_side == BoundState::lower ? lower(block_a, block_k - 1)
+                                                                    : upper(block_a, block_k - 1));
+        working.at(block_k, block_a) = block_side;
+        set_stage_weights(block_k);
+        dirty = block_k - 1;
+      }
       ++info.added;
       continue;
     }
     cbar.leftCols(n) = cbar_next.leftCols(n);
     u.leftCols(n) = u_next.leftCols(n);
+    if (m > 0) {
+      shift.leftCols(m) = shift_next.leftCols(m);
+      off.leftCols(n) = off_next.leftCols(n);
+    }
     if (!exact) return SolveStatus::solved;  // the paper's variant stops here
 
     // The multiplier check that the paper skipped: drop the most wrong-signed bound.
     double worst = 0.0;
-    int drop_k = 0, drop_a = 0;
+    int drop_k = 0, drop_a = 0, drop_shift = -1;
     for (int k = 1; k <= n; ++k) {
       for (int a = 0; a < 2; ++a) {
         const BoundState b = working.at(k, a);
@@ -328,17 +580,31 @@ SolveStatus ActiveSetSolver::Workspace::run() {
         // scales with their magnitudes, so the tolerance does too (eq. 6.2).
         double lambda_scale = lambda.col(k - 1).cwiseAbs().maxCoeff();
         if (k < n) lambda_scale = std::max(lambda_scale, lambda.col(k).cwiseAbs().maxCoeff());
+        const double o = m > 0 ? off(a, k - 1) : 0.0;
         const double scale = std::max(
-            {1.0, w_zmp * std::abs(cbar(component(a), k - 1) - ref(a, k - 1)), lambda_scale});
+            {1.0, w_zmp * std::abs(cbar(component(a), k - 1) - ref(a, k - 1) - o), lambda_scale});
         // Lower bound: mu >= 0 required; upper: mu <= 0.
         const double wrong = (b == BoundState::lower ? -mu : mu) / scale;
         if (wrong > settings.multiplier_tolerance && wrong > worst) worst = wrong, drop_k = k, drop_a = a;
       }
     }
-    if (drop_k == 0) return SolveStatus::solved;
-    working.at(drop_k, drop_a) = BoundState::free;
-    set_stage_weights(drop_k);
-    dirty = drop_k - 1;
+    for (int c = 0; c < 2 * m; ++c) {
+      const BoundState b = working.footstep(c / 2, c % 2);
+      if (b == BoundState::free) continue;
+      double scale = 1.0;
+      const double nu = shift_multiplier(c, &scale);
+      const double wrong = (b == BoundState::lower ? -nu : nu) / scale;
+      if (wrong > settings.multiplier_tolerance && wrong > worst)
+        worst = wrong, drop_k = 0, drop_shift = c;
+    }
+    if (drop_k == 0 && drop_shift < 0) return SolveStatus::solved;
+    if (drop_k == 0) {
+      working.footstep(drop_shift / 2, drop_shift % 2) = BoundState::free;
+    } else {
+      working.at(drop_k, drop_a) = BoundState::free;
+      set_stage_weights(drop_k);
+      dirty = drop_k - 1;
+    }
     ++info.removed;
   }
   info.message = "max_iterations reached; the solution is the last feasible iterate";
@@ -346,7 +612,14 @@ SolveStatus ActiveSetSolver::Workspace::run() {
 }
 
 void ActiveSetSolver::Workspace::write_solution(const Problem& p) {
-  if (solution.size() != n) solution.resize(n);  // allocates only when N changes
+  // Allocates only when N or the footstep count changes.
+  if (solution.size() != n || solution.footstep_count() != m) solution.resize(n, m);
+  for (int c = 0; c < 2 * m; ++c) {
+    const int i = c / 2, a = c % 2;
+    solution.footstep_shift(a, i) = shift(a, i);
+    solution.footstep_multiplier(a, i) =
+        working.footstep(i, a) == BoundState::free ? 0.0 : shift_multiplier(c);
+  }
   for (int k = 1; k <= n; ++k) {
     solution.state.col(k - 1) = world(k, cbar.col(k - 1));
     solution.jerk.col(k - 1) = u.col(k - 1);
@@ -359,13 +632,19 @@ void ActiveSetSolver::Workspace::write_solution(const Problem& p) {
   info.active_set_size = working.count();
 }
 
-ActiveSetSolver::ActiveSetSolver(int max_samples, ActiveSetSettings settings) {
+ActiveSetSolver::ActiveSetSolver(int max_samples, ActiveSetSettings settings,
+                                 int max_footsteps) {
   settings.validate();
   if (max_samples < 1) {
     throw std::invalid_argument("ActiveSetSolver: max_samples = " + std::to_string(max_samples) +
                                 ": must be at least 1");
   }
-  work_ = std::make_unique<Workspace>(max_samples, settings);
+  if (max_footsteps < 0 || max_footsteps > kMaxActiveSetFootsteps) {
+    throw std::invalid_argument("ActiveSetSolver: max_footsteps = " +
+                                std::to_string(max_footsteps) + ": must lie in [0, " +
+                                std::to_string(kMaxActiveSetFootsteps) + "]");
+  }
+  work_ = std::make_unique<Workspace>(max_samples, max_footsteps, settings);
 }
 
 ActiveSetSolver::~ActiveSetSolver() = default;
@@ -384,17 +663,31 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
   w.info = SolveInfo{};
   ProblemLimits limits;
   limits.max_samples = w.capacity;
+  limits.max_footsteps = w.footstep_capacity;
   const ProblemError error = check_problem(problem, limits);
   if (!error.ok) {
+    const bool capacity =
+        problem.size() > w.capacity || problem.footstep_count() > w.footstep_capacity;
     std::snprintf(w.message, sizeof w.message, "%s%s", error.message,
-                  problem.size() > w.capacity ? " (the solver's capacity)" : "");
+                  capacity ? " (the solver's capacity)" : "");
     w.info.message = w.message;
     w.info.status = SolveStatus::invalid_problem;
     return w.info.status;
   }
   w.load(problem);
   // The working set: the guess where it names a finite bound, free elsewhere.
-  w.working.reset(w.n);
+  w.working.reset(w.n, w.m);
+  if (guess.footsteps() == w.m) {
+    for (int i = 0; i < w.m; ++i) {
+      for (int a = 0; a < 2; ++a) {
+        const BoundState b = guess.footstep(i, a);
+        const bool finite = b == BoundState::lower   ? std::isfinite(w.shift_lower(a, i))
+                            : b == BoundState::upper ? std::isfinite(w.shift_upper(a, i))
+                                                     : false;
+        if (finite) w.working.footstep(i, a) = b;
+      }
+    }
+  }
   for (int k = 1; k <= std::min(w.n, guess.samples()); ++k) {
     for (int a = 0; a < 2; ++a) {
       const BoundState b = guess.at(k, a);

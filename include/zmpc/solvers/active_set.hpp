@@ -1,7 +1,7 @@
 #pragma once
 // The exact primal active-set method on the sparse QP (paper Sec. V-D, Algorithm 1), with
-// the multiplier check and constraint removal that make it exact, and hot start.
-// docs/formulation.md, Sec. 4-6.
+// the multiplier check and constraint removal that make it exact, and hot start; with
+// optional footstep variables (paper Sec. IV-C). docs/formulation.md, Sec. 4-7.
 
 #include <memory>
 
@@ -55,10 +55,16 @@ struct ActiveSetSettings {
   void validate() const;
 };
 
+/// The most footstep variables one active-set solver can take (its reduced system is a
+/// fixed-size matrix of twice this size, eq. 7.7).
+inline constexpr int kMaxActiveSetFootsteps = 8;
+
 class ActiveSetSolver {
  public:
-  /// All memory for problems of up to max_samples samples is allocated here.
-  explicit ActiveSetSolver(int max_samples, ActiveSetSettings settings = {});
+  /// All memory for problems of up to max_samples samples and max_footsteps footstep
+  /// variables (at most kMaxActiveSetFootsteps) is allocated here.
+  explicit ActiveSetSolver(int max_samples, ActiveSetSettings settings = {},
+                           int max_footsteps = 4);
   ~ActiveSetSolver();
   ActiveSetSolver(ActiveSetSolver&&) noexcept;
   ActiveSetSolver& operator=(ActiveSetSolver&&) noexcept;
@@ -67,7 +73,8 @@ class ActiveSetSolver {
   SolveStatus solve(const Problem& problem);
   /// Hot start: the working set `guess` (e.g. the previous one, shifted) and, optionally,
   /// a previous solution whose ZMP path seeds the free components of the starting point
-  /// (column k-1 of guess_solution is used for sample k).
+  /// (column k-1 of guess_solution is used for sample k). Footstep states and shifts of
+  /// the guess are used when their count equals the problem's.
   SolveStatus solve(const Problem& problem, const ActiveSet& guess,
                     const Solution* guess_solution = nullptr);
 

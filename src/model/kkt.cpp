@@ -37,9 +37,10 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
   }
   const Vector6 q_diag = (Vector6() << w.zmp, w.velocity, w.acceleration, w.zmp, w.velocity,
                           w.acceleration).finished();
+  SampleDynamics next_dynamics = p.dynamics(0);
   for (int k = 1; k <= n; ++k) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
-    const SampleDynamics in = p.dynamics(k - 1);  // from sample k-1 to k
+    const SampleDynamics in = next_dynamics;  // from sample k-1 to k
     const Vector6 x = s.state.col(k - 1);
     const Vector6 lambda = s.dynamics_multiplier.col(k - 1);
 
@@ -47,13 +48,17 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
     const Vector6 x_prev = state_at(p, s, k - 1);
     const Vector6 predicted = in.step(x_prev, Vector2(s.jerk.col(k - 1)));
     const SampleDynamics in_abs = {in.T, std::abs(in.a13), std::abs(in.b1), in.b2};
-    const Vector6 predicted_scale =
-        in_abs.step(Vector6(x_prev.cwiseAbs()), Vector2(s.jerk.col(k - 1).cwiseAbs()));
     const double dyn = (predicted - x).lpNorm<Eigen::Infinity>();
     r.dynamics = std::max(r.dynamics, dyn);
-    r.dynamics_relative = std::max(
-        r.dynamics_relative, dyn / std::max({1.0, predicted_scale.lpNorm<Eigen::Infinity>(),
-                                             x.lpNorm<Eigen::Infinity>()}));
+    // Scales are >= 1, so they are computed only where the ratio could be a new maximum
+    // (this runs inside every solve as the solvers' self-check). NaN falls through to poison.
+    if (!(dyn <= r.dynamics_relative)) {
+      const Vector6 predicted_scale =
+          in_abs.step(Vector6(x_prev.cwiseAbs()), Vector2(s.jerk.col(k - 1).cwiseAbs()));
+      r.dynamics_relative = std::max(
+          r.dynamics_relative, dyn / std::max({1.0, predicted_scale.lpNorm<Eigen::Infinity>(),
+                                               x.lpNorm<Eigen::Infinity>()}));
+    }
 
     // Stationarity in x_k, eq. (2.5): Q x + q - lambda_k + A_k^T lambda_{k+1} - Rbar_k mu_k.
     const Vector2 shift = m > 0 ? p.support_shift(k, s.footstep_shift) : Vector2::Zero();
@@ -63,12 +68,10 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
     grad_f(3) -= w.zmp * ref.y();
     // Scales are the magnitudes of the summed terms, |A|^T |lambda| etc. (componentwise
     // backward error): a product that cancels must not shrink its own yardstick.
-    Vector6 coupling = Vector6::Zero(), coupling_scale = Vector6::Zero();
+    Vector6 coupling = Vector6::Zero();
     if (k < n) {
-      SampleDynamics a = p.dynamics(k);
-      coupling = a.transposed_state(s.dynamics_multiplier.col(k));
-      a.a13 = std::abs(a.a13);
-      coupling_scale = a.transposed_state(s.dynamics_multiplier.col(k).cwiseAbs());
+      next_dynamics = p.dynamics(k);
+      coupling = next_dynamics.transposed_state(s.dynamics_multiplier.col(k));
     }
     const Vector2 mu = s.bound_multiplier.col(k - 1);
     const double cs = std::cos(q.theta), sn = std::sin(q.theta);  // R(theta_k)
@@ -78,21 +81,31 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
     bound_term(3) = r_mu.y();
     const Vector6 st = grad_f - lambda + coupling - bound_term;
     const double st_norm = st.lpNorm<Eigen::Infinity>();
-    const double st_scale =
-        std::max({1.0, grad_f.lpNorm<Eigen::Infinity>(), lambda.lpNorm<Eigen::Infinity>(),
-                  coupling_scale.lpNorm<Eigen::Infinity>(), mu.lpNorm<Eigen::Infinity>()});
     r.stationarity = std::max(r.stationarity, st_norm);
-    r.stationarity_relative = std::max(r.stationarity_relative, st_norm / st_scale);
+    if (!(st_norm <= r.stationarity_relative)) {
+      Vector6 coupling_scale = Vector6::Zero();
+      if (k < n) {
+        SampleDynamics a = next_dynamics;
+        a.a13 = std::abs(a.a13);
+        coupling_scale = a.transposed_state(s.dynamics_multiplier.col(k).cwiseAbs());
+      }
+      const double st_scale =
+          std::max({1.0, grad_f.lpNorm<Eigen::Infinity>(), lambda.lpNorm<Eigen::Infinity>(),
+                    coupling_scale.lpNorm<Eigen::Infinity>(), mu.lpNorm<Eigen::Infinity>()});
+      r.stationarity_relative = std::max(r.stationarity_relative, st_norm / st_scale);
+    }
 
     // Stationarity in u_{k-1}: w_jerk u + B_{k-1}^T lambda_k.
     const Vector2 ju = w.jerk * s.jerk.col(k - 1);
     const Vector2 bl = in.transposed_input(lambda);
-    const Vector2 bl_scale = in_abs.transposed_input(lambda.cwiseAbs());
     const double su = (ju + bl).lpNorm<Eigen::Infinity>();
     r.stationarity = std::max(r.stationarity, su);
-    r.stationarity_relative = std::max(
-        r.stationarity_relative,
-        su / std::max({1.0, ju.lpNorm<Eigen::Infinity>(), bl_scale.lpNorm<Eigen::Infinity>()}));
+    if (!(su <= r.stationarity_relative)) {
+      const Vector2 bl_scale = in_abs.transposed_input(lambda.cwiseAbs());
+      r.stationarity_relative = std::max(
+          r.stationarity_relative,
+          su / std::max({1.0, ju.lpNorm<Eigen::Infinity>(), bl_scale.lpNorm<Eigen::Infinity>()}));
+    }
 
     // Bounds on R^T z and complementarity with mu (positive: lower, negative: upper).
     const Vector2 zs(x(0) - shift.x(), x(3) - shift.y());

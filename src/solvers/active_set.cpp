@@ -400,25 +400,41 @@ bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
 // k, as compute_kkt_residuals measures it.
 double ActiveSetSolver::Workspace::dynamics_defect(bool homogeneous, const Matrix6X& c,
                                                    const Eigen::Matrix2Xd& uu) {
-  Vector6 prev = homogeneous ? Vector6::Zero() : x0;
+  // Scalar code: this runs two or more times per EQP and dominated the hot start's count.
+  double px[6];
+  for (int i = 0; i < 6; ++i) px[i] = homogeneous ? 0.0 : x0(i);
   double largest = 0.0;
   for (int k = 1; k <= n; ++k) {
-    const Vector6 xk = world(k, c.col(k - 1));
+    const double* ck = c.col(k - 1).data();
+    const double cs = rot(0, k - 1), sn = rot(1, k - 1);
+    double xk[6] = {cs * ck[0] - sn * ck[3], ck[1], ck[2], sn * ck[0] + cs * ck[3], ck[4], ck[5]};
     const SampleDynamics& d = schur.stage(k - 1).dynamics;
-    double scale = 1.0;
-    for (int a = 0; a < 2; ++a) {
-      const int o = 3 * a;
-      const double ua = uu(a, k - 1);
-      rhs.col(k - 1).segment<3>(o) = d.step(prev.segment<3>(o), ua) - xk.segment<3>(o);
-      const Vector3 mg = prev.segment<3>(o).cwiseAbs();  // |A| |x| + |B| |u|, row by row
-      const double au = std::abs(ua);
-      const double magnitude =
-          std::max(mg(0) + d.T * mg(1) + std::abs(d.a13) * mg(2) + std::abs(d.b1) * au,
-                    std::max(mg(1) + d.T * mg(2) + d.b2 * au, mg(2) + d.T * au));
-      scale = std::max(scale, std::max(magnitude, xk.segment<3>(o).cwiseAbs().maxCoeff()));
+    const double abs_a13 = std::abs(d.a13), abs_b1 = std::abs(d.b1);
+    double* r = rhs.col(k - 1).data();
+    double worst = 0.0;
+    for (int o = 0; o < 6; o += 3) {
+      const double ua = uu(o / 3, k - 1);
+      const double p0 = px[o], p1 = px[o + 1], p2 = px[o + 2];
+      r[o] = p0 + d.T * p1 + d.a13 * p2 + d.b1 * ua - xk[o];
+      r[o + 1] = p1 + d.T * p2 + d.b2 * ua - xk[o + 1];
+      r[o + 2] = p2 + d.T * ua - xk[o + 2];
+      worst = std::max(worst, std::max(std::abs(r[o]), std::max(std::abs(r[o + 1]),
+                                                                std::abs(r[o + 2]))));
     }
-    largest = std::max(largest, rhs.col(k - 1).cwiseAbs().maxCoeff() / scale);
-    prev = xk;
+    // The scale (>= 1) can only lower the ratio: skip it unless the sample could set it.
+    if (worst > largest) {
+      double scale = 1.0;
+      for (int o = 0; o < 6; o += 3) {
+        // |A| |x| + |B| |u| row by row, and |x_k|: the magnitude of the terms.
+        const double au = std::abs(uu(o / 3, k - 1));
+        const double m0 = std::abs(px[o]), m1 = std::abs(px[o + 1]), m2 = std::abs(px[o + 2]);
+        scale = std::max({scale, m0 + d.T * m1 + abs_a13 * m2 + abs_b1 * au,
+                          m1 + d.T * m2 + d.b2 * au, m2 + d.T * au, std::abs(xk[o]),
+                          std::abs(xk[o + 1]), std::abs(xk[o + 2])});
+      }
+      largest = std::max(largest, worst / scale);
+    }
+    for (int i = 0; i < 6; ++i) px[i] = xk[i];
   }
   return largest;
 }

@@ -9,6 +9,18 @@
 // with H dense 2N x 2N (eq. D.5-D.6) and row 2(k-1)+a of C the component a of
 // R(theta_k)^T z_k (eq. D.9). Forming is O(N^2); the solve is O(N^3) (Cholesky of H and
 // J = L^-T once, O(N^2) per active-set change).
+//
+// Footstep variables (paper Sec. IV-C; docs/formulation.md Sec. 7, eq. 7.1-7.4), the
+// "general constraints" choice of the paper: the variables become v = (u, s) with
+// s = (s_0, ..., s_{m-1}) after the jerks (index 2N + 2i + a for axis a of s_i),     (D.20)
+// shift_k = P_k s, P_k = sum_i a_ki [0 .. R(theta_i) .. 0] (2 x 2m). Then
+//   H_us = -w_zmp sum_k G_k^T P_k  (G_k: the 2 x 2N rows of z_k, zeta_k per axis),    (D.21)
+//   H_ss = w_zmp sum_k P_k^T P_k + diag(mu_i),  g_s = -w_zmp sum_k P_k^T (zf_k - zref_k),
+//                                                                                    (D.22)
+// the constant unchanged; the rows of sample k gain the columns -R(theta_k)^T P_k, and the
+// 2m rows 2N + 2i + a are the shift bounds shift_min_i <= s_i <= shift_max_i          (D.23)
+// (simple rows of C). Their multipliers are Solution::footstep_multiplier (the signs of
+// bound_multiplier), and H, C are (2N + 2m) square.                                  (D.24)
 
 #include <memory>
 
@@ -49,11 +61,16 @@ class DenseSolver {
  public:
   using ConstMatrixMap = Eigen::Map<const Eigen::MatrixXd>;
   using ConstVectorMap = Eigen::Map<const Eigen::VectorXd>;
+  /// The footstep capacity when none is given (a walking preview holds a few footsteps).
+  static constexpr int kDefaultFootsteps = 8;
 
-  /// All memory for problems of up to max_samples samples is allocated here (about
-  /// 4 (2 max_samples)^2 doubles). Throws std::invalid_argument for max_samples < 1 or bad
-  /// settings.
-  explicit DenseSolver(int max_samples, DenseSettings settings = {});
+  /// All memory for problems of up to max_samples samples and max_footsteps footstep
+  /// variables is allocated here (about 4 (2 max_samples + 2 max_footsteps)^2 doubles).
+  /// Throws std::invalid_argument for max_samples < 1, max_footsteps < 0 (or above the
+  /// ProblemLimits maxima) or bad settings. A problem with more footstep variables than
+  /// max_footsteps is invalid_problem.
+  explicit DenseSolver(int max_samples, DenseSettings settings = {},
+                       int max_footsteps = kDefaultFootsteps);
   ~DenseSolver();
   DenseSolver(DenseSolver&&) noexcept;
   DenseSolver& operator=(DenseSolver&&) noexcept;
@@ -65,16 +82,17 @@ class DenseSolver {
   SolveStatus form(const Problem& problem);
 
   /// All fields filled: jerk, state (recomputed by the dynamics from u), bound multipliers
-  /// (eq. D.16) and dynamics multipliers (eq. D.17).
+  /// (eq. D.16), dynamics multipliers (eq. D.17), footstep shifts and their multipliers.
   const Solution& solution() const;
-  /// The rows active at the returned point.
+  /// The rows active at the returned point (footstep_state: the shift bounds).
   const ActiveSet& active_set() const;
   const SolveInfo& info() const;
   const DenseInfo& dense_info() const;
   const DenseSettings& settings() const;
   int capacity() const;
+  int footstep_capacity() const;
 
-  /// The condensed QP of the last form() or solve() (sizes 2N), eq. (D.10).
+  /// The condensed QP of the last form() or solve() (sizes 2N + 2m), eq. (D.10), (D.20).
   ConstMatrixMap hessian() const;
   ConstVectorMap gradient() const;
   double constant() const;

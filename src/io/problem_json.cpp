@@ -25,15 +25,20 @@ using ordered_json = nlohmann::ordered_json;
 // ---------------------------------------------------------------------------------------
 // The schema: what each object may hold and what each array holds (docs/io.md).
 
-enum class Kind { root, weights, initial, preview, sample, vec2, bounds, number, number_or_null };
+enum class Kind {
+  root, weights, initial, preview, sample, vec2, bounds, number, number_or_null,
+  footsteps, footstep, shares, share  // the optional footstep variables (Sec. IV-C)
+};
 
 struct Field {
   const char* key;
   Kind kind;
 };
 
-constexpr Field kRootFields[] = {
-    {"weights", Kind::weights}, {"initial_state", Kind::initial}, {"preview", Kind::preview}};
+constexpr Field kRootFields[] = {{"weights", Kind::weights},
+                                 {"initial_state", Kind::initial},
+                                 {"preview", Kind::preview},
+                                 {"footsteps", Kind::footsteps}};
 constexpr Field kWeightFields[] = {{"zmp", Kind::number},
                                    {"velocity", Kind::number},
                                    {"acceleration", Kind::number},
@@ -45,7 +50,13 @@ constexpr Field kInitialFields[] = {{"h", Kind::number},
                                     {"acceleration", Kind::vec2}};
 constexpr Field kSampleFields[] = {{"T", Kind::number},       {"h", Kind::number},
                                    {"theta", Kind::number},   {"zmp_ref", Kind::vec2},
-                                   {"zmp_min", Kind::bounds}, {"zmp_max", Kind::bounds}};
+                                   {"zmp_min", Kind::bounds}, {"zmp_max", Kind::bounds},
+                                   {"footsteps", Kind::shares}};
+constexpr Field kFootstepFields[] = {{"weight", Kind::number},
+                                     {"theta", Kind::number},
+                                     {"shift_min", Kind::bounds},
+                                     {"shift_max", Kind::bounds}};
+constexpr Field kShareFields[] = {{"index", Kind::number}, {"share", Kind::number}};
 
 struct Fields {
   const Field* begin = nullptr;
@@ -58,19 +69,27 @@ Fields fields_of(Kind kind) {
     case Kind::weights: return {std::begin(kWeightFields), std::end(kWeightFields)};
     case Kind::initial: return {std::begin(kInitialFields), std::end(kInitialFields)};
     case Kind::sample: return {std::begin(kSampleFields), std::end(kSampleFields)};
+    case Kind::footstep: return {std::begin(kFootstepFields), std::end(kFootstepFields)};
+    case Kind::share: return {std::begin(kShareFields), std::end(kShareFields)};
     default: return {};
   }
 }
 
 bool is_object_kind(Kind k) {
-  return k == Kind::root || k == Kind::weights || k == Kind::initial || k == Kind::sample;
+  return k == Kind::root || k == Kind::weights || k == Kind::initial || k == Kind::sample ||
+         k == Kind::footstep || k == Kind::share;
 }
-bool is_array_kind(Kind k) { return k == Kind::preview || k == Kind::vec2 || k == Kind::bounds; }
+bool is_array_kind(Kind k) {
+  return k == Kind::preview || k == Kind::vec2 || k == Kind::bounds || k == Kind::footsteps ||
+         k == Kind::shares;
+}
 
 Kind element_kind(Kind array_kind) {
   switch (array_kind) {
     case Kind::preview: return Kind::sample;
     case Kind::bounds: return Kind::number_or_null;
+    case Kind::footsteps: return Kind::footstep;
+    case Kind::shares: return Kind::share;
     default: return Kind::number;
   }
 }
@@ -86,6 +105,10 @@ std::string expected(Kind kind) {
     case Kind::bounds: return "an array of 2 numbers or nulls (null: unbounded)";
     case Kind::number: return "a number";
     case Kind::number_or_null: return "a number or null (unbounded)";
+    case Kind::footsteps: return "an array of footstep variables";
+    case Kind::footstep: return "an object (one footstep variable)";
+    case Kind::shares: return "an array of at most 2 footstep shares";
+    case Kind::share: return "an object (one footstep share)";
   }
   return "?";
 }
@@ -152,8 +175,9 @@ std::string append_index(const std::string& path, Kind array_kind, std::size_t i
 
 class Tracker {
  public:
-  explicit Tracker(int max_samples)
-      : max_samples_(static_cast<std::size_t>(max_samples < 0 ? 0 : max_samples)) {}
+  Tracker(int max_samples, int max_footsteps)
+      : max_samples_(static_cast<std::size_t>(max_samples < 0 ? 0 : max_samples)),
+        max_footsteps_(static_cast<std::size_t>(max_footsteps < 0 ? 0 : max_footsteps)) {}
 
   bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
     switch (event) {
@@ -207,7 +231,10 @@ class Tracker {
     if (f.kind == Kind::preview && f.count > max_samples_)
       fail(path(stack_.size() - 1, false),
            "more than " + std::to_string(max_samples_) + " samples (max_samples)");
-    if (f.kind != Kind::preview && f.count > 2)
+    if (f.kind == Kind::footsteps && f.count > max_footsteps_)
+      fail(path(stack_.size() - 1, false),
+           "more than " + std::to_string(max_footsteps_) + " footsteps (max_footsteps)");
+    if (f.kind != Kind::preview && f.kind != Kind::footsteps && f.count > 2)
       fail(path(stack_.size() - 1, false),
            "expected " + expected(f.kind) + ", got an array of more than 2 elements");
     return element_kind(f.kind);
@@ -239,7 +266,7 @@ class Tracker {
     fail(path(stack_.size(), false), "unknown key (expected one of: " + allowed + ")");
   }
 
-  std::size_t max_samples_;
+  std::size_t max_samples_, max_footsteps_;
   std::vector<Frame> stack_;
 };
 
@@ -307,6 +334,14 @@ const json& object(const json& v, const Where& where, Kind kind) {
   return v;
 }
 
+/// An integer-valued number (a footstep index), within [-1, max_index].
+int index_number(const json& v, const Where& where) {
+  const double d = number(v, where);
+  if (d != std::floor(d) || d < -1.0 || d > 1e9)
+    fail(where.str() + " = " + format_number(d), "must be an integer (a footstep index)");
+  return static_cast<int>(d);
+}
+
 Problem problem_from_document(const json& doc) {
   const Where top;
   object(doc, top, Kind::root);
@@ -353,6 +388,41 @@ Problem problem_from_document(const json& doc) {
                           -INFINITY);
     out.zmp_max = vector2(member(q, "zmp_max", k), Where{&k, "zmp_max"}, Kind::bounds,
                           INFINITY);
+    // Optional: the footstep variables that move this sample's support (eq. 7.1).
+    const auto shares = q.find("footsteps");
+    if (shares != q.end()) {
+      const Where fw{&k, "footsteps"};
+      if (!shares->is_array() || shares->size() > kMaxFootstepsPerSample)
+        fail(fw.str(), "expected " + expected(Kind::shares) + ", got " + describe(*shares));
+      for (std::size_t j = 0; j < shares->size(); ++j) {
+        const Where jw{&fw, nullptr, j};
+        const json& a = object((*shares)[j], jw, Kind::share);
+        out.footsteps[j].index = index_number(member(a, "index", jw), Where{&jw, "index"});
+        out.footsteps[j].share = number(member(a, "share", jw), Where{&jw, "share"});
+        if (out.footsteps[j].index < 0)
+          fail(Where{&jw, "index"}.str() + " = " + std::to_string(out.footsteps[j].index),
+               "must index a footstep variable (>= 0)");
+      }
+    }
+  }
+
+  const auto footsteps = doc.find("footsteps");
+  if (footsteps != doc.end()) {
+    const Where fw{&top, "footsteps"};
+    if (!footsteps->is_array())
+      fail(fw.str(), "expected " + expected(Kind::footsteps) + ", got " + describe(*footsteps));
+    p.footsteps.resize(footsteps->size());
+    for (std::size_t i = 0; i < footsteps->size(); ++i) {
+      const Where iw{&fw, nullptr, i};
+      const json& f = object((*footsteps)[i], iw, Kind::footstep);
+      FootstepVariable& out = p.footsteps[i];
+      out.weight = number(member(f, "weight", iw), Where{&iw, "weight"});
+      out.theta = number(member(f, "theta", iw), Where{&iw, "theta"});
+      out.shift_min = vector2(member(f, "shift_min", iw), Where{&iw, "shift_min"},
+                              Kind::bounds, -INFINITY);
+      out.shift_max = vector2(member(f, "shift_max", iw), Where{&iw, "shift_max"},
+                              Kind::bounds, INFINITY);
+    }
   }
   return p;
 }
@@ -433,7 +503,7 @@ Problem problem_from_json(std::string_view text, const ProblemLimits& limits) {
                                 std::to_string(kMaxJsonBytes) + " bytes");
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
     throw std::invalid_argument("invalid JSON: the input is empty");
-  Tracker tracker(limits.max_samples);
+  Tracker tracker(limits.max_samples, limits.max_footsteps);
   json doc;
   try {
     const char* begin = text.empty() ? "" : text.data();
@@ -475,14 +545,28 @@ std::string problem_to_json(const Problem& p, int indent) {
                           {"zmp", pair(p.initial.zmp)},
                           {"velocity", pair(p.initial.velocity)},
                           {"acceleration", pair(p.initial.acceleration)}};
+  if (p.footstep_count() > 0) {
+    ordered_json footsteps = ordered_json::array();
+    for (const FootstepVariable& f : p.footsteps)
+      footsteps.push_back({{"weight", f.weight},
+                           {"theta", f.theta},
+                           {"shift_min", bound_pair(f.shift_min)},
+                           {"shift_max", bound_pair(f.shift_max)}});
+    doc["footsteps"] = std::move(footsteps);
+  }
   ordered_json preview = ordered_json::array();
   for (const PreviewSample& s : p.preview) {
-    preview.push_back({{"T", s.T},
-                       {"h", s.h},
-                       {"theta", s.theta},
-                       {"zmp_ref", pair(s.zmp_ref)},
-                       {"zmp_min", bound_pair(s.zmp_min)},
-                       {"zmp_max", bound_pair(s.zmp_max)}});
+    ordered_json sample = {{"T", s.T},
+                           {"h", s.h},
+                           {"theta", s.theta},
+                           {"zmp_ref", pair(s.zmp_ref)},
+                           {"zmp_min", bound_pair(s.zmp_min)},
+                           {"zmp_max", bound_pair(s.zmp_max)}};
+    ordered_json shares = ordered_json::array();
+    for (const FootstepShare& f : s.footsteps)
+      if (f.index >= 0) shares.push_back({{"index", f.index}, {"share", f.share}});
+    if (!shares.empty()) sample["footsteps"] = std::move(shares);
+    preview.push_back(std::move(sample));
   }
   doc["preview"] = std::move(preview);
   return format_json(doc, indent);
@@ -490,15 +574,35 @@ std::string problem_to_json(const Problem& p, int indent) {
 
 std::string solution_to_json(const Problem& problem, const Solution& solution,
                              const SolveInfo& info, std::string_view solver, int indent) {
-  const int n = problem.size();
-  if (solution.size() != n || solution.jerk.cols() != n ||
-      solution.dynamics_multiplier.cols() != n || solution.bound_multiplier.cols() != n)
-    throw std::invalid_argument("solution has " + std::to_string(solution.size()) +
-                                " samples, the problem " + std::to_string(n));
-  const KktResiduals kkt = compute_kkt_residuals(problem, solution);
+  const int n = problem.size(), m = problem.footstep_count();
+  const bool samples_match = solution.size() == n && solution.jerk.cols() == n &&
+                             solution.dynamics_multiplier.cols() == n &&
+                             solution.bound_multiplier.cols() == n;
+  const bool footsteps_match =
+      solution.footstep_shift.cols() == m && solution.footstep_multiplier.cols() == m;
   ordered_json doc;
   doc["status"] = to_string(info.status);
   doc["solver"] = std::string(solver);
+  if (!samples_match || !footsteps_match) {
+    // A solver that rejected the problem left no solution of its size: status and message.
+    if (info.status == SolveStatus::invalid_problem) {
+      doc["iterations"] = info.iterations;
+      doc["added"] = info.added;
+      doc["removed"] = info.removed;
+      doc["active_set_size"] = info.active_set_size;
+      doc["time_us"] = info.solve_time_us;
+      if (info.message != nullptr && info.message[0] != '\0') doc["message"] = info.message;
+      return format_json(doc, indent);
+    }
+    if (!samples_match)
+      throw std::invalid_argument("solution has " + std::to_string(solution.size()) +
+                                  " samples, the problem " + std::to_string(n));
+    throw std::invalid_argument("solution has " +
+                                std::to_string(solution.footstep_shift.cols()) +
+                                " footstep shifts, the problem " + std::to_string(m) +
+                                " footstep variables");
+  }
+  const KktResiduals kkt = compute_kkt_residuals(problem, solution);
   doc["objective"] = objective(problem, solution);
   doc["iterations"] = info.iterations;
   doc["added"] = info.added;
@@ -521,6 +625,17 @@ std::string solution_to_json(const Problem& problem, const Solution& solution,
                        {"acceleration", pair(solution.acceleration(k + 1))}});
   }
   doc["samples"] = std::move(samples);
+  if (m > 0) {
+    ordered_json footsteps = ordered_json::array();
+    for (int i = 0; i < m; ++i) {
+      const Vector2 shift = solution.footstep_shift.col(i);
+      footsteps.push_back(
+          {{"shift", pair(shift)},
+           {"world_shift", pair(problem.footsteps[static_cast<std::size_t>(i)].world_shift(shift))},
+           {"multiplier", pair(solution.footstep_multiplier.col(i))}});
+    }
+    doc["footsteps"] = std::move(footsteps);
+  }
   return format_json(doc, indent);
 }
 

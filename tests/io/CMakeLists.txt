@@ -1,2 +1,4 @@
 zmpc_add_test(test_problem_json test_problem_json.cpp)
 target_link_libraries(test_problem_json PRIVATE nlohmann_json::nlohmann_json)
+zmpc_add_test(test_footsteps_json test_footsteps_json.cpp)
+target_link_libraries(test_footsteps_json PRIVATE nlohmann_json::nlohmann_json)

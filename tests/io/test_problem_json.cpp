@@ -203,7 +203,7 @@ TEST(ProblemJson, BadDocumentsNameTheField) {
       {"typo in a weight", [](json& d) { d["weights"]["jrek"] = 1.0; },
        "weights.jrek: unknown key (expected one of: zmp, velocity, acceleration, jerk)"},
       {"unknown top-level key", [](json& d) { d["comment"] = "hi"; },
-       "comment: unknown key (expected one of: weights, initial_state, preview)"},
+       "comment: unknown key (expected one of: weights, initial_state, preview, footsteps)"},
       {"unknown sample key", [](json& d) { d["preview"][7]["Theta"] = 0.0; },
        "preview[7].Theta: unknown key"},
       {"odd key", [](json& d) { d["weights"]["a b\n"] = 0.0; },

@@ -7,14 +7,20 @@
 //                      "acceleration": [x, y]},
 //    "preview": [{"T": s, "h": s2, "theta": rad, "zmp_ref": [x, y],
 //                 "zmp_min": [a, b], "zmp_max": [a, b]}, ...]}     (N = preview size)
+// and, optionally, footstep variables (Sec. IV-C; docs/formulation.md Sec. 7):
+//    top level  "footsteps": [{"weight": mu, "theta": rad, "shift_min": [a, b],
+//                              "shift_max": [a, b]}, ...]
+//    per sample "footsteps": [{"index": i, "share": a}, ...]   (at most 2 entries)
 //
 // Reading is strict, so that a typo cannot silently keep a default:
 //  - every key above is required (initial_state takes exactly one of "zmp" and "com";
-//    with "com" the ZMP is z = c - h0 * cddot, InitialState::from_com);
+//    with "com" the ZMP is z = c - h0 * cddot, InitialState::from_com), except the two
+//    "footsteps" keys; within a footstep or a share every key is required;
 //  - unknown and duplicate keys are rejected, naming the key;
 //  - numbers must be JSON numbers (no strings, booleans or null) and finite: a literal that
-//    overflows a double (1e999) is rejected. The one exception: an element of zmp_min or
-//    zmp_max may be null, meaning unbounded (-inf for zmp_min, +inf for zmp_max);
+//    overflows a double (1e999) is rejected. The one exception: an element of zmp_min,
+//    zmp_max, shift_min or shift_max may be null, meaning unbounded (-inf for the minima,
+//    +inf for the maxima); a share's index must be an integer >= 0;
 //  - vectors are arrays of exactly 2 numbers;
 //  - the result is then checked by zmpc::check_problem() (sizes, signs, ranges, T^3/6 != h*T,
 //    zmp_min < zmp_max), whose messages use the same field names.
@@ -57,12 +63,16 @@ std::string problem_to_json(const Problem& problem, int indent = 2);
 /// The solution file:
 ///   {"status", "solver", "objective", "iterations", "added", "removed", "active_set_size",
 ///    "kkt": {...}, "time_us", ["message",] "samples": [{"jerk", "zmp", "com", "velocity",
-///    "acceleration"}, ...]}
+///    "acceleration"}, ...], ["footsteps": [{"shift", "world_shift", "multiplier"}, ...]]}
 /// where samples[k] (k = 0..N-1) holds the jerk u_k applied from sample k to k+1 and the
 /// state reached at sample k+1. "objective" and "kkt" are recomputed from the problem data
 /// (zmpc::objective, zmpc::compute_kkt_residuals), not taken from the solver; the counters
 /// and the time come from info. Non-finite numbers (a failed solve) are written as null.
-/// Throws std::invalid_argument if the solution's size is not the problem's.
+/// "footsteps" is written when the problem has footstep variables: s_i (own frame),
+/// R(theta_i) s_i and the bound multiplier nu_i. A solution whose sizes are not the
+/// problem's gives, with status invalid_problem (a solver that rejected the problem), the
+/// status, solver, counters, time and message only; with any other status it throws
+/// std::invalid_argument.
 std::string solution_to_json(const Problem& problem, const Solution& solution,
                              const SolveInfo& info, std::string_view solver, int indent = 2);
 

@@ -442,10 +442,27 @@ double ActiveSetSolver::Workspace::dynamics_defect(bool homogeneous, const Matri
 // v -= D E^T dlambda, dlambda in rhs: E^T dlambda for cbar_k is
 // Rbar_k^T (-dlambda_k + A_k^T dlambda_{k+1}), for u_{k-1} it is B_{k-1}^T dlambda_k (eq. 5.3).
 void ActiveSetSolver::Workspace::apply_correction(Matrix6X& c, Eigen::Matrix2Xd& uu) {
-  for (int k = 1; k <= n; ++k) {
-    const Vector6 g = lagrangian_gradient(rhs, k);
-    c.col(k - 1) -= schur.stage(k - 1).d_state.cwiseProduct(g);
-    uu.col(k - 1) -= (1.0 / w_jerk) * schur.stage(k - 1).dynamics.transposed_input(rhs.col(k - 1));
+  const double inv_jerk = 1.0 / w_jerk;
+  for (int k = 1; k <= n; ++k) {  // lagrangian_gradient and transposed_input, inlined
+    const double* l = rhs.col(k - 1).data();
+    double g[6] = {-l[0], -l[1], -l[2], -l[3], -l[4], -l[5]};
+    if (k < n) {
+      const SampleDynamics& a = schur.stage(k).dynamics;
+      const double* ln = rhs.col(k).data();
+      for (int o = 0; o < 6; o += 3) {
+        g[o] += ln[o];
+        g[o + 1] += a.T * ln[o] + ln[o + 1];
+        g[o + 2] += a.a13 * ln[o] + a.T * ln[o + 1] + ln[o + 2];
+      }
+    }
+    const double cs = rot(0, k - 1), sn = rot(1, k - 1), gx = g[0], gy = g[3];
+    g[0] = cs * gx + sn * gy, g[3] = -sn * gx + cs * gy;
+    const SchurStage& st = schur.stage(k - 1);
+    double* ck = c.col(k - 1).data();
+    for (int i = 0; i < 6; ++i) ck[i] -= st.d_state(i) * g[i];
+    const SampleDynamics& d = st.dynamics;
+    uu(0, k - 1) -= inv_jerk * (d.b1 * l[0] + d.b2 * l[1] + d.T * l[2]);
+    uu(1, k - 1) -= inv_jerk * (d.b1 * l[3] + d.b2 * l[4] + d.T * l[5]);
   }
 }
 

@@ -2,6 +2,7 @@
 // Eigen: S against E D E^T assembled from the dynamics, L against Eigen's LLT, and the
 // partial refactorisation after one sample's weights change (the update / downdate).
 #include <random>
+#include <string>
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
@@ -151,6 +152,124 @@ TEST(Schur, ReuseAcrossSizesAndCoupling) {
     EXPECT_LT((s.dense_matrix() * xv - bv).norm() / bv.norm(), 1e-9) << "n " << n;
   }
 }
+
+// Checks of one factorisation against dense Eigen: S = E D E^T, L against a fresh LLT,
+// L L^T = S and the residual of a solve.
+void expect_matches_dense(const BlockTridiagonalSchur& s, std::mt19937_64& rng,
+                          const std::string& what) {
+  const int n = s.size();
+  Eigen::MatrixXd e;
+  Eigen::VectorXd d;
+  dense_e_d(s, e, d);
+  const Eigen::MatrixXd dense = s.dense_matrix();
+  EXPECT_LT(relative_error(dense, e * d.asDiagonal() * e.transpose()), 1e-13) << what;
+  const Eigen::LLT<Eigen::MatrixXd> llt(dense);
+  ASSERT_EQ(llt.info(), Eigen::Success) << what;
+  const Eigen::MatrixXd l_ref = llt.matrixL(), l = s.dense_factor();
+  EXPECT_LT(relative_error(l, l_ref), 1e-9) << what;
+  EXPECT_LT(relative_error(l * l.transpose(), dense), 1e-13) << what;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Matrix6X b(6, n);
+  for (int i = 0; i < b.size(); ++i) b.data()[i] = u(rng);
+  Matrix6X x = b;
+  s.solve(x);
+  const Eigen::Map<const Eigen::VectorXd> xv(x.data(), 6 * n), bv(b.data(), 6 * n);
+  const Eigen::VectorXd x_ref = llt.solve(bv);
+  EXPECT_LT((dense * xv - bv).norm() / bv.norm(), 1e-9) << what;
+  EXPECT_LT((xv - x_ref).norm() / x_ref.norm(), 1e-9) << what;
+}
+
+// x and y decoupled everywhere (eq. 5.4): each sample either has both ZMP components free or
+// both fixed (then W = D whatever the angle), or theta = 0 and any pattern.
+void make_decoupled(BlockTridiagonalSchur& s, std::mt19937_64& rng, bool zero_angles) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < s.size(); ++i) {
+    SchurStage& st = s.stage(i);
+    if (zero_angles) {
+      st.cos_theta = 1.0, st.sin_theta = 0.0;
+    } else {
+      st.d_state(3) = st.d_state(0) = u(rng) < 0.3 ? 0.0 : st.d_state(1) * 0.1;
+    }
+  }
+}
+
+class SchurDecoupled : public ::testing::TestWithParam<int> {};
+
+// The x/y-decoupled rows (both axes factored at once): with rotations but symmetric x/y
+// weights, and without rotations but one component fixed here and there.
+TEST_P(SchurDecoupled, MatchesDense) {
+  const int n = GetParam();
+  for (const bool zero_angles : {false, true}) {
+    std::mt19937_64 rng(4000 + n + (zero_angles ? 1 : 0));
+    BlockTridiagonalSchur s;
+    randomise(s, n, rng, 0.3);
+    make_decoupled(s, rng, zero_angles);
+    ASSERT_TRUE(s.factor());
+    const std::string what = zero_angles ? "theta = 0" : "x/y symmetric";
+    expect_matches_dense(s, rng, what);
+    // No x-y entries anywhere in L.
+    const Eigen::MatrixXd l = s.dense_factor();
+    for (int i = 0; i < n; ++i)
+      for (int j = std::max(0, i - 1); j <= i; ++j) {
+        EXPECT_EQ((l.block<3, 3>(6 * i, 6 * j + 3).norm()), 0.0) << what;
+        EXPECT_EQ((l.block<3, 3>(6 * i + 3, 6 * j).norm()), 0.0) << what;
+      }
+  }
+}
+
+// Every sample's x and y weights equal (no bound fixed) but one: fixing one ZMP component of
+// sample k (theta = 0) leaves the rows decoupled but makes x and y differ from row k - 1 on.
+TEST_P(SchurDecoupled, OneBoundFixedInSymmetricWalk) {
+  const int n = GetParam();
+  std::mt19937_64 rng(5000 + n);
+  for (int k = 1; k <= n; k += std::max(1, n / 7)) {
+    for (const int c : {0, 3}) {
+      BlockTridiagonalSchur s;
+      s.reserve(n);
+      s.set_size(n);
+      for (int i = 0; i < n; ++i) {
+        SchurStage& st = s.stage(i);
+        st.dynamics = SampleDynamics::make(0.02, 0.8 / kGravity, 0.8 / kGravity);
+        st.d_state << 1 / 2000.0, 1 / 150.0, 1 / 0.02, 1 / 2000.0, 1 / 150.0, 1 / 0.02;
+        st.d_jerk.setConstant(1.0);
+      }
+      ASSERT_TRUE(s.factor());
+      s.stage(k - 1).d_state(c) = 0.0;  // sample k lives in stage k - 1
+      ASSERT_TRUE(s.factor(k - 1));
+      expect_matches_dense(s, rng, "sample " + std::to_string(k) + " component " +
+                                       std::to_string(c));
+    }
+  }
+}
+
+// Decoupled rows followed by coupled ones: one bound fixed at a rotated sample couples x and
+// y from its block row on. The boundary moves by partial refactorisations both ways.
+TEST_P(SchurDecoupled, CouplingFromOneRowOn) {
+  const int n = GetParam();
+  std::mt19937_64 rng(6000 + n);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  BlockTridiagonalSchur s;
+  randomise(s, n, rng, 0.3);
+  make_decoupled(s, rng, false);
+  ASSERT_TRUE(s.factor());
+  for (int change = 0; change < 8; ++change) {
+    const int j = pick(rng);
+    Vector6& d = s.stage(j).d_state;
+    // Alternately couple row j (x free, y fixed) and decouple it again (both free).
+    if (d(0) == d(3)) d(3) = 0.0, d(0) = 1.0 / 2000.0;
+    else d(0) = d(3) = 1.0 / 2000.0;
+    ASSERT_TRUE(s.factor(j));
+    expect_matches_dense(s, rng, "change " + std::to_string(change) + " at " +
+                                     std::to_string(j));
+    if (change % 3 == 2) {  // and a full factorisation agrees
+      const Eigen::MatrixXd partial = s.dense_factor();
+      ASSERT_TRUE(s.factor());
+      EXPECT_LT(relative_error(partial, s.dense_factor()), 1e-14);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(N, SchurDecoupled, ::testing::Values(1, 2, 3, 10, 75, 200));
 
 TEST(Schur, AllZmpFixedStaysPositiveDefinite) {
   // Even with every ZMP fixed, the jerk columns keep E_F full row rank (eq. 5.4).

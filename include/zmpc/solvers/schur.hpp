@@ -3,6 +3,10 @@
 // sparse QP (paper Sec. V-C; docs/formulation.md, eq. 5.5), block tridiagonal with 6x6 blocks,
 // and its block Cholesky factorisation S = L L^T (eq. 5.6), which can be redone from any
 // block row onwards after the weights of one sample change (eq. 5.7).
+// Block rows where x and y are decoupled (eq. 5.4) are kept as S = K M K^T, the same
+// factorisation with M_i = L_ii L_ii^T and K_{i+1,i} = L_{i+1,i} L_ii^-1, both axes at once
+// (two-lane arithmetic): the solve then needs no divisions and one 3x3 product per row and pass
+// on its critical path. Coupled rows keep the 6x6 L.
 //
 // Block row i = 0..N-1 is the dynamics from sample i to i+1. Stage i holds what enters
 // it: the dynamics of that interval, the rotation of sample i+1, and the diagonal D of the
@@ -55,11 +59,25 @@ class BlockTridiagonalSchur {
 
  private:
   using Blocks = std::vector<Matrix6, Eigen::aligned_allocator<Matrix6>>;
-  bool factor_axis(int i, int o, double p, double v, double a, const double* prev);
+  using Pair = Eigen::Array2d;  ///< one entry of the x axis' 3x3 block and of the y axis'
+  /// A decoupled block row of S = K M K^T (eq. 5.6 rewritten: M = blockdiag(M_i), the
+  /// pivots M_i = L_ii L_ii^T; K unit block lower bidiagonal, K_{i+1,i} = S_{i+1,i} M_i^-1
+  /// = L_{i+1,i} L_ii^-1). Each entry is a pair (x axis, y axis): both axes at once.
+  struct DecoupledRow {
+    Pair m[6];      ///< M_i, upper triangle row by row (00 01 02 11 12 22)
+    Pair m_inv[6];  ///< M_i^-1, likewise
+    Pair k[9];      ///< K_{i+1,i}, row major (only when i + 1 < N)
+  };
+  bool factor_decoupled(int i);
+  bool factor_coupled(int i);
   int n_ = 0;
+  /// First coupled block row (N if none): coupling, once there, stays (eq. 5.4).
+  int first_coupled_ = 0;
   std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> stages_;
-  Blocks l_diag_;  ///< L_ii, lower triangular
-  Blocks l_sub_;   ///< L_{i+1,i}
+  std::vector<DecoupledRow, Eigen::aligned_allocator<DecoupledRow>> rows_;
+  Blocks l_diag_;  ///< coupled rows: L_ii, lower triangular
+  Blocks l_sub_;   ///< coupled rows: L_{i+1,i}
+  std::vector<Vector6, Eigen::aligned_allocator<Vector6>> l_inv_diag_;  ///< 1 / diag(L_ii)
   /// Whether block row i (and so every later one) couples x and y; 0 rows are factored
   /// as two 3x3 problems, one per axis (eq. 5.4).
   std::vector<char> coupled_;

@@ -28,6 +28,11 @@ def write(name, problem):
     lines = ["{"]
     lines.append('  "weights": ' + json.dumps(problem["weights"]) + ",")
     lines.append('  "initial_state": ' + json.dumps(problem["initial_state"]) + ",")
+    if "footsteps" in problem:
+        lines.append('  "footsteps": [')
+        steps = [json.dumps(f) for f in problem["footsteps"]]
+        lines += ["    " + f + ("," if i + 1 < len(steps) else "") for i, f in enumerate(steps)]
+        lines.append("  ],")
     lines.append('  "preview": [')
     samples = [json.dumps(s) for s in problem["preview"]]
     lines += ["    " + s + ("," if i + 1 < len(samples) else "") for i, s in enumerate(samples)]
@@ -79,7 +84,50 @@ def turning_walk():
     return {"weights": weights, "initial_state": initial, "preview": preview}
 
 
+def pushed_footsteps(push=(0.6, 0.2)):
+    """Footstep adaptation (paper Sec. IV-C, docs/io.md "Footstep variables"): the straight
+    walk's setting (T = 20 ms, N = 75, h = 0.8 / 9.81), in mid single support on the right
+    foot at (0, -0.05) when a push leaves the CoM at the foot with `push` [m/s]. The next
+    three footsteps (left at (0.15, 0.05), right at (0.30, -0.05), left at (0.45, 0.05), 0.4 s
+    each) are variables: mu = 1000, shifts within [-0.10, 0.15] x [-0.05, 0.10] m (forward, and
+    outward); each 0.4 s starts with 80 ms of double support whose rectangle and shares
+    interpolate between the two feet. The push is more than the fixed steps can absorb:
+    the first two adapted footsteps reach their forward limit (the second its outward one
+    too), the third stays within its bounds."""
+    h = 0.8 / G
+    weights = {"zmp": 2000.0, "velocity": 150.0, "acceleration": 0.02, "jerk": 1.0}
+    initial = {"h": h, "com": [0.0, -0.05], "velocity": list(push), "acceleration": [0.0, 0.0]}
+    feet = [(0.0, -0.05), (0.15, 0.05), (0.30, -0.05), (0.45, 0.05)]  # feet[i+1]: variable i
+    footsteps = [{"weight": 1000.0, "theta": 0.0, "shift_min": [-0.10, -0.05],
+                  "shift_max": [0.15, 0.10]} for _ in feet[1:]]
+    preview = []
+    for k in range(1, 76):
+        if k <= 10:  # the rest of the single support on the right foot (fixed)
+            preview.append(sample(0.02, h, 0.0, feet[0]))
+            continue
+        step = min((k - 11) // 20, 2)  # variable governing the single support
+        j = (k - 11) - 20 * step  # samples into this step
+        if j < 4:  # double support: from feet[step] to feet[step + 1]
+            t = (j + 1) / 5.0
+            a, b = feet[step], feet[step + 1]
+            centre = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+            half = (HALF_FOOT[0] + 0.5 * abs(b[0] - a[0]) * (1 - abs(2 * t - 1)),
+                    HALF_FOOT[1] + 0.5 * abs(b[1] - a[1]) * (1 - abs(2 * t - 1)))
+            s = sample(0.02, h, 0.0, centre, half)
+            shares = [{"index": step, "share": round(t, 12)}]
+            if step > 0:
+                shares.append({"index": step - 1, "share": round(1.0 - t, 12)})
+            s["footsteps"] = shares
+        else:
+            s = sample(0.02, h, 0.0, feet[step + 1])
+            s["footsteps"] = [{"index": step, "share": 1.0}]
+        preview.append(s)
+    return {"weights": weights, "initial_state": initial, "footsteps": footsteps,
+            "preview": preview}
+
+
 if __name__ == "__main__":
     OUT.mkdir(parents=True, exist_ok=True)
     write("straight_walk.json", straight_walk())
     write("turning_walk.json", turning_walk())
+    write("footsteps.json", pushed_footsteps())

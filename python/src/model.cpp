@@ -1,8 +1,9 @@
-// Python bindings of the model layer: Weights, InitialState, PreviewSample, Problem,
-// ProblemLimits, Solution, KktResiduals, compute_kkt_residuals and objective
-// (include/zmpc/model/*; docs/python.md).
+// Python bindings of the model layer: Weights, InitialState, FootstepVariable,
+// FootstepShare, PreviewSample, Problem, ProblemLimits, Solution, KktResiduals,
+// compute_kkt_residuals and objective (include/zmpc/model/*; docs/python.md).
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,10 +68,59 @@ py::array_t<double> get_vector(const Problem& p, VectorField f) {
   return out;
 }
 
+// The per-sample footstep shares as two (N, 2) arrays: footstep_index (int, -1: none) and
+// footstep_share (float), column j = share slot j (eq. 7.1).
+py::array_t<int> get_footstep_index(const Problem& p) {
+  py::array_t<int> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}});
+  int* d = out.mutable_data();
+  for (int k = 0; k < p.size(); ++k)
+    for (int j = 0; j < kMaxFootstepsPerSample; ++j)
+      d[2 * k + j] = p.preview[static_cast<std::size_t>(k)].footsteps[j].index;
+  return out;
+}
+
+py::array_t<double> get_footstep_share(const Problem& p) {
+  py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}});
+  double* d = out.mutable_data();
+  for (int k = 0; k < p.size(); ++k)
+    for (int j = 0; j < kMaxFootstepsPerSample; ++j)
+      d[2 * k + j] = p.preview[static_cast<std::size_t>(k)].footsteps[j].share;
+  return out;
+}
+
+/// An (N, 2) array (or (N,) for the first slot only); indices must be integers.
+void set_footstep_field(Problem& p, const py::object& v, bool index) {
+  const char* name = index ? "footstep_index" : "footstep_share";
+  const InArray a = to_array(v, name);
+  const int n = p.size();
+  const bool one_slot = a.ndim() == 1 && a.shape(0) == n;
+  if (!one_slot && (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != 2))
+    shape_error(name, "(" + std::to_string(n) + ", 2) or (" + std::to_string(n) + ",)", a);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < kMaxFootstepsPerSample; ++j) {
+      FootstepShare& f = p.preview[static_cast<std::size_t>(k)].footsteps[j];
+      const double x = one_slot ? (j == 0 ? a.data()[k] : (index ? -1.0 : 0.0))
+                                : a.data()[2 * k + j];
+      if (!index) {
+        f.share = x;
+        continue;
+      }
+      if (!(x == std::floor(x)) || x < -1.0 || x > 1e9) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "footstep_index[%d, %d] = %.17g: must be an integer "
+                      ">= -1 (-1: none)", k, j, x);
+        throw py::value_error(buf);
+      }
+      f.index = static_cast<int>(x);
+    }
+}
+
 Problem make_problem(const py::object& T, const py::object& h, const py::object& theta,
                      const py::object& zmp_ref, const py::object& zmp_min,
                      const py::object& zmp_max, const Weights& weights,
-                     const InitialState& initial) {
+                     const InitialState& initial,
+                     const std::vector<FootstepVariable>& footsteps,
+                     const py::object& footstep_index, const py::object& footstep_share) {
   struct Input {
     const char* name;
     InArray array;
@@ -107,6 +157,16 @@ Problem make_problem(const py::object& T, const py::object& h, const py::object&
   set_vector(p, &PreviewSample::zmp_ref, in[3].array, "zmp_ref");
   set_vector(p, &PreviewSample::zmp_min, in[4].array, "zmp_min");
   set_vector(p, &PreviewSample::zmp_max, in[5].array, "zmp_max");
+  p.footsteps = footsteps;
+  if (footstep_index.is_none() != footstep_share.is_none())
+    throw py::value_error(std::string(footstep_index.is_none() ? "footstep_index"
+                                                                : "footstep_share") +
+                          ": required with " +
+                          (footstep_index.is_none() ? "footstep_share" : "footstep_index"));
+  if (!footstep_index.is_none()) {
+    set_footstep_field(p, footstep_index, true);
+    set_footstep_field(p, footstep_share, false);
+  }
   return p;
 }
 
@@ -115,6 +175,22 @@ void check_sizes(const Problem& p, const Solution& s) {
       s.dynamics_multiplier.cols() != p.size() || s.bound_multiplier.cols() != p.size())
     throw py::value_error("solution: has " + std::to_string(s.size()) +
                           " samples, the problem has " + std::to_string(p.size()));
+  if (s.footstep_shift.cols() != p.footstep_count() ||
+      s.footstep_multiplier.cols() != p.footstep_count())
+    throw py::value_error("solution: has " + std::to_string(s.footstep_shift.cols()) +
+                          " footstep shifts, the problem has " +
+                          std::to_string(p.footstep_count()) + " footstep variables");
+}
+
+/// A 2 x m matrix of a Solution (column i: footstep i) as an (m, 2) array, and back.
+void def_footsteps(py::class_<Solution>& c, const char* name,
+                   Eigen::Matrix<double, 2, Eigen::Dynamic> Solution::*field, const char* doc) {
+  c.def_property(
+      name, [field](const Solution& s) { return samples_to_numpy<2>(s.*field); },
+      [field, name](Solution& s, const py::object& v) {
+        numpy_to_samples<2>(v, s.footstep_count(), name, s.*field);
+      },
+      doc);
 }
 
 template <int D>
@@ -185,11 +261,48 @@ void bind_model(py::module_& m) {
         return repr_fields(self, {"h", "zmp", "velocity", "acceleration"});
       });
 
+  py::class_<FootstepVariable>(
+      m, "FootstepVariable",
+      "One footstep whose position the QP may adapt (paper Sec. IV-C; docs/formulation.md "
+      "Sec. 7): its shift s (own frame, angle theta) moves the rectangles and references of "
+      "the samples that name it by their share of R(theta) s; the objective gains "
+      "(weight/2)|s|^2, and shift_min <= s <= shift_max (each range contains 0)."
+      "\n\nFootstepVariable(weight=1000, theta=0, shift_min=(-0.1, -0.1), "
+      "shift_max=(0.1, 0.1)).")
+      .def(py::init([](const py::kwargs& kw) {
+             auto f = py::cast(FootstepVariable{});
+             set_from_kwargs(f, kw);
+             return f.cast<FootstepVariable>();
+           }))
+      .def_readwrite("weight", &FootstepVariable::weight, "mu > 0")
+      .def_readwrite("theta", &FootstepVariable::theta, "the footstep's angle [rad]")
+      .def_readwrite("shift_min", &FootstepVariable::shift_min,
+                     "(2,) lower bounds on s, own frame (-inf: unbounded) [m]")
+      .def_readwrite("shift_max", &FootstepVariable::shift_max,
+                     "(2,) upper bounds on s, own frame (+inf: unbounded) [m]")
+      .def("world_shift", &FootstepVariable::world_shift, py::arg("shift"),
+           "R(theta) s, the world-frame displacement of the footstep, (2,)")
+      .def("__repr__", [](py::handle self) {
+        return repr_fields(self, {"weight", "theta", "shift_min", "shift_max"});
+      });
+
+  py::class_<FootstepShare>(m, "FootstepShare",
+                            "A footstep variable that moves a sample: index into "
+                            "Problem.footsteps (-1: none) and its share in (0, 1].")
+      .def(py::init([](int index, double share) { return FootstepShare{index, share}; }),
+           py::arg("index") = -1, py::arg("share") = 0.0)
+      .def_readwrite("index", &FootstepShare::index)
+      .def_readwrite("share", &FootstepShare::share)
+      .def("__eq__", [](const FootstepShare& a, const FootstepShare& b) {
+        return a.index == b.index && a.share == b.share;
+      })
+      .def("__repr__", [](py::handle self) { return repr_fields(self, {"index", "share"}); });
+
   py::class_<PreviewSample>(
       m, "PreviewSample",
       "Sample k of a preview window: T (length of the interval ending here), h, theta, "
       "zmp_ref, and the bounds zmp_min <= R(theta)^T z <= zmp_max ((2,) each; -inf/+inf: "
-      "unbounded).")
+      "unbounded); footsteps: the 2 FootstepShare slots (index -1: unused).")
       .def(py::init([](const py::kwargs& kw) {
              auto s = py::cast(PreviewSample{});
              set_from_kwargs(s, kw);
@@ -201,8 +314,11 @@ void bind_model(py::module_& m) {
       .def_readwrite("zmp_ref", &PreviewSample::zmp_ref)
       .def_readwrite("zmp_min", &PreviewSample::zmp_min)
       .def_readwrite("zmp_max", &PreviewSample::zmp_max)
+      .def_readwrite("footsteps", &PreviewSample::footsteps,
+                     "The 2 FootstepShare slots (a copy; assign a list of 2 to replace them).")
       .def("__repr__", [](py::handle self) {
-        return repr_fields(self, {"T", "h", "theta", "zmp_ref", "zmp_min", "zmp_max"});
+        return repr_fields(self,
+                           {"T", "h", "theta", "zmp_ref", "zmp_min", "zmp_max", "footsteps"});
       });
 
   py::class_<ProblemLimits>(m, "ProblemLimits",
@@ -213,6 +329,7 @@ void bind_model(py::module_& m) {
              return s.cast<ProblemLimits>();
            }))
       .def_readwrite("max_samples", &ProblemLimits::max_samples)
+      .def_readwrite("max_footsteps", &ProblemLimits::max_footsteps)
       .def_readwrite("min_T", &ProblemLimits::min_T)
       .def_readwrite("max_T", &ProblemLimits::max_T)
       .def_readwrite("min_h", &ProblemLimits::min_h)
@@ -224,7 +341,8 @@ void bind_model(py::module_& m) {
   py::class_<Problem>(m, "Problem", R"doc(
 One preview window of the walking QP (docs/formulation.md, Sec. 2).
 
-Problem(T, h, theta, zmp_ref, zmp_min, zmp_max, weights=Weights(), initial=InitialState())
+Problem(T, h, theta, zmp_ref, zmp_min, zmp_max, weights=Weights(), initial=InitialState(),
+        footsteps=[], footstep_index=None, footstep_share=None)
 
 Samples k = 1..N are rows k-1 of the arrays:
   T        (N,)   length of the interval from sample k-1 to k [s]
@@ -234,12 +352,18 @@ Samples k = 1..N are rows k-1 of the arrays:
   zmp_min  (N, 2) lower bounds on R(theta)^T z (-inf: unbounded)
   zmp_max  (N, 2) upper bounds on R(theta)^T z (+inf: unbounded)
 A scalar T, h or theta, or a (2,) zmp_* array, is used for every sample; N comes from the
-other arguments. Construction checks shapes only; validate() checks the values (the
-solvers report a bad problem as status invalid_problem).)doc")
+other arguments. Optional footstep variables (paper Sec. IV-C, docs/formulation.md Sec. 7):
+  footsteps       list of FootstepVariable (m of them)
+  footstep_index  (N, 2) int: the variables that move sample k's support (-1: none)
+  footstep_share  (N, 2) their shares in (0, 1] (0 where the index is -1)
+((N,) arrays set the first slot only.) Construction checks shapes only; validate() checks
+the values (the solvers report a bad problem as status invalid_problem).)doc")
       .def(py::init<>(), "An empty problem (N = 0).")
       .def(py::init(&make_problem), py::arg("T"), py::arg("h"), py::arg("theta"),
            py::arg("zmp_ref"), py::arg("zmp_min"), py::arg("zmp_max"),
-           py::arg("weights") = Weights{}, py::arg("initial") = InitialState{})
+           py::arg("weights") = Weights{}, py::arg("initial") = InitialState{},
+           py::arg("footsteps") = std::vector<FootstepVariable>{},
+           py::arg("footstep_index") = py::none(), py::arg("footstep_share") = py::none())
       .def_readwrite("weights", &Problem::weights)
       .def_readwrite("initial", &Problem::initial, "The state at sample 0 (InitialState).")
       .def_property_readonly("samples", &Problem::size, "N")
@@ -280,6 +404,35 @@ solvers report a bad problem as status invalid_problem).)doc")
             set_vector(p, &PreviewSample::zmp_max, to_array(v, "zmp_max"), "zmp_max");
           },
           "(N, 2) upper bounds on R(theta)^T z [m]")
+      .def_readwrite("footsteps", &Problem::footsteps,
+                     "The footstep variables, a list of FootstepVariable (a copy; assign a "
+                     "list to replace them).")
+      .def_property_readonly("footstep_count", &Problem::footstep_count, "m")
+      .def_property(
+          "footstep_index", &get_footstep_index,
+          [](Problem& p, const py::object& v) { set_footstep_field(p, v, true); },
+          "(N, 2) int: the footstep variables moving each sample (-1: none)")
+      .def_property(
+          "footstep_share", &get_footstep_share,
+          [](Problem& p, const py::object& v) { set_footstep_field(p, v, false); },
+          "(N, 2) the shares of those variables, in (0, 1]")
+      .def(
+          "support_shift",
+          [](const Problem& p, const py::object& shifts) {
+            Eigen::Matrix<double, 2, Eigen::Dynamic> s;
+            numpy_to_samples<2>(shifts, p.footstep_count(), "shifts", s);
+            py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}});
+            double* d = out.mutable_data();
+            for (int k = 1; k <= p.size(); ++k) {
+              const Vector2 v = p.support_shift(k, s);
+              d[2 * (k - 1)] = v.x();
+              d[2 * (k - 1) + 1] = v.y();
+            }
+            return out;
+          },
+          py::arg("shifts"),
+          "(N, 2): how far each sample's rectangle and reference move, sum_i a_ki R(theta_i) "
+          "s_i, for shifts s (an (m, 2) array, row i: s_i, e.g. Solution.footstep_shift)")
       .def_readwrite("preview", &Problem::preview,
                      "The samples as a list of PreviewSample (a copy; assign a list to "
                      "replace them, which may change N).")
@@ -301,29 +454,39 @@ solvers report a bad problem as status invalid_problem).)doc")
       .def("__deepcopy__", [](const Problem& p, const py::dict&) { return Problem(p); })
       .def("copy", [](const Problem& p) { return Problem(p); })
       .def("__repr__", [](const Problem& p) {
-        return "<zmpc.Problem with " + std::to_string(p.size()) + " samples>";
+        return "<zmpc.Problem with " + std::to_string(p.size()) + " samples" +
+               (p.footstep_count() > 0
+                    ? ", " + std::to_string(p.footstep_count()) + " footstep variables>"
+                    : std::string(">"));
       });
 
   py::class_<Solution> solution(m, "Solution", R"doc(
 A primal-dual solution of the walking QP, in the world frame.
 
-Solution(n=0): n samples, all zero. Row k-1 of each array belongs to sample k:
+Solution(n=0, footsteps=0): n samples, all zero. Row k-1 of each array belongs to sample k:
   jerk                (N, 2) u_{k-1}, applied from sample k-1 to k (row 0: u_0)
   state               (N, 6) x_k = (z_x, cd_x, cdd_x, z_y, cd_y, cdd_y)
   zmp, velocity, acceleration  (N, 2) the parts of state (read-only)
   dynamics_multiplier (N, 6) lambda_k of the dynamics, eq. (2.4)
   bound_multiplier    (N, 2) mu_k: > 0 lower bound active, < 0 upper, 0 neither
+With footstep variables, row i belongs to footstep i:
+  footstep_shift      (m, 2) s_i, in the footstep's own frame (eq. 7.1)
+  footstep_multiplier (m, 2) nu_i of its shift bounds (signs as bound_multiplier)
 com(problem) gives the (N, 2) CoM c = z + h cddot. Arrays are copies; assigning one
 (same N) writes it back.)doc");
   solution
-      .def(py::init([](int n) {
+      .def(py::init([](int n, int footsteps) {
              if (n < 0) throw py::value_error("n = " + std::to_string(n) + ": must be >= 0");
+             if (footsteps < 0)
+               throw py::value_error("footsteps = " + std::to_string(footsteps) +
+                                     ": must be >= 0");
              Solution s;
-             s.resize(n);
+             s.resize(n, footsteps);
              return s;
            }),
-           py::arg("n") = 0)
+           py::arg("n") = 0, py::arg("footsteps") = 0)
       .def_property_readonly("samples", &Solution::size, "N")
+      .def_property_readonly("footstep_count", &Solution::footstep_count, "m")
       .def("__len__", &Solution::size)
       .def_property_readonly(
           "zmp", [](const Solution& s) { return state_pair(s, 0); }, "(N, 2) ZMP [m]")
@@ -364,6 +527,10 @@ com(problem) gives the (N, 2) CoM c = z + h cddot. Arrays are copies; assigning 
                    "(N, 6) multipliers lambda_k of the dynamics, eq. (2.4)");
     def_samples<2>(c, "bound_multiplier", &Solution::bound_multiplier,
                    "(N, 2) multipliers mu_k of the ZMP bounds (> 0 lower, < 0 upper)");
+    def_footsteps(c, "footstep_shift", &Solution::footstep_shift,
+                  "(m, 2) shifts s_i of the footstep variables, own frame [m]");
+    def_footsteps(c, "footstep_multiplier", &Solution::footstep_multiplier,
+                  "(m, 2) multipliers nu_i of the shift bounds (> 0 lower, < 0 upper)");
   }
 
   py::class_<KktResiduals>(m, "KktResiduals",

@@ -40,6 +40,19 @@ py::array_t<std::int8_t> active_set_array(const ActiveSet& s) {
   return out;
 }
 
+/// The footstep states as an (m, 2) int8 array (row i: footstep i, column: its axis).
+py::array_t<std::int8_t> footstep_state_array(const ActiveSet& s) {
+  py::array_t<std::int8_t> out({static_cast<py::ssize_t>(s.footsteps()), py::ssize_t{2}});
+  const std::size_t n = 2 * static_cast<std::size_t>(s.footsteps());
+  if (n > 0) std::memcpy(out.mutable_data(), s.footstep_state.data(), n);
+  return out;
+}
+
+void set_footstep_states(ActiveSet& s, const py::object& v) {
+  const ActiveSet parsed = to_active_set(v, "footstep_states");  // the same (m, 2) checks
+  s.footstep_state = parsed.state;
+}
+
 template <class Settings>
 Settings settings_from_kwargs(const py::kwargs& kw) {
   py::object s = py::cast(Settings{});
@@ -70,23 +83,42 @@ void bind_solvers(py::module_& m) {
   py::class_<ActiveSet>(m, "ActiveSet", R"doc(
 A working set: which ZMP bound is fixed, per sample and rectangle axis.
 
-ActiveSet(n=0): n samples, all free.  ActiveSet(array): from an (N, 2) array of
+ActiveSet(n=0, footsteps=0): n samples (and footstep variables), all free.  ActiveSet(array): from an (N, 2) array of
 0 (free), 1 (lower), 2 (upper); row k-1 is sample k, column a the rectangle axis.
-`states` is that (N, 2) int8 array (a copy; assign one to replace it).
+`states` is that (N, 2) int8 array (a copy; assign one to replace it);
+`footstep_states` the (m, 2) array of the footstep variables' shift bounds (row i:
+footstep i, column: the axis of its frame), empty without footstep variables.
 Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
-      .def(py::init([](int n) {
+      .def(py::init([](int n, int footsteps) {
              if (n < 0) throw py::value_error("n = " + std::to_string(n) + ": must be >= 0");
+             if (footsteps < 0)
+               throw py::value_error("footsteps = " + std::to_string(footsteps) +
+                                     ": must be >= 0");
              ActiveSet s;
-             s.reset(n);
+             s.reset(n, footsteps);
              return s;
            }),
-           py::arg("n") = 0)
+           py::arg("n") = 0, py::arg("footsteps") = 0)
       .def(py::init([](const py::array& a) { return to_active_set(a, "active_set"); }),
            py::arg("states"))
       .def_property(
           "states", &active_set_array,
           [](ActiveSet& s, const py::object& v) { s = to_active_set(v, "states"); },
           "(N, 2) int8: 0 free, 1 lower, 2 upper")
+      .def_property("footstep_states", &footstep_state_array, &set_footstep_states,
+                    "(m, 2) int8: the shift bounds, 0 free, 1 lower, 2 upper")
+      .def_property_readonly("footsteps", &ActiveSet::footsteps, "m")
+      .def(
+          "drop_footsteps",
+          [](ActiveSet& s, int count, int footsteps) {
+            if (count < 0 || footsteps < 0)
+              throw py::value_error("count = " + std::to_string(count) + ", footsteps = " +
+                                    std::to_string(footsteps) + ": must be >= 0");
+            s.drop_footsteps(count, footsteps);
+          },
+          py::arg("count"), py::arg("footsteps"),
+          "In place: the first `count` footstep variables are gone (landed); footstep i takes "
+          "the state of i + count; keeps `footsteps` entries, new ones free.")
       .def_property_readonly("samples", &ActiveSet::samples)
       .def("__len__", &ActiveSet::samples)
       .def("count", &ActiveSet::count, "The number of fixed bounds.")
@@ -100,7 +132,10 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
           py::arg("shift"), py::arg("n") = py::none(),
           "In place: the active set of the next control step; sample k takes the state of "
           "sample k + shift, the last samples become free; keeps n samples (default: as now).")
-      .def("__eq__", [](const ActiveSet& a, const ActiveSet& b) { return a.state == b.state; })
+      .def("__eq__",
+           [](const ActiveSet& a, const ActiveSet& b) {
+             return a.state == b.state && a.footstep_state == b.footstep_state;
+           })
       .def("copy", [](const ActiveSet& s) { return ActiveSet(s); })
       .def("__copy__", [](const ActiveSet& s) { return ActiveSet(s); })
       .def("__repr__", [](const ActiveSet& s) {
@@ -165,17 +200,19 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
   py::class_<AsSolver> as_solver(m, "ActiveSetSolver", R"doc(
 The exact primal active-set method on the sparse QP (paper Sec. V-D), with hot start.
 
-ActiveSetSolver(max_samples, settings=ActiveSetSettings()): all memory for problems of up
-to max_samples samples is allocated here (ValueError for bad settings).
+ActiveSetSolver(max_samples, settings=ActiveSetSettings(), max_footsteps=4): all memory for
+problems of up to max_samples samples and max_footsteps footstep variables is allocated
+here (ValueError for bad settings).
 solve(problem) cold-starts; solve(problem, active_set, previous_solution=None) hot-starts
 from a working set (ActiveSet or (N, 2) array) and optionally a previous Solution whose
 ZMP path seeds the starting point. Both return a SolveStatus and release the GIL; a bad
 problem is status invalid_problem with info.message, never an exception.)doc");
   as_solver
-      .def(py::init([](int max_samples, const ActiveSetSettings& settings) {
-             return new AsSolver(max_samples, settings);
+      .def(py::init([](int max_samples, const ActiveSetSettings& settings, int max_footsteps) {
+             return new AsSolver(max_samples, settings, max_footsteps);
            }),
-           py::arg("max_samples"), py::arg("settings") = ActiveSetSettings{})
+           py::arg("max_samples"), py::arg("settings") = ActiveSetSettings{},
+           py::arg("max_footsteps") = 4)
       .def(
           "solve",
           [](AsSolver& s, Problem problem) {  // a copy: the Python object may change meanwhile
@@ -243,16 +280,24 @@ problem is status invalid_problem with info.message, never an exception.)doc");
 The dense (condensed) formulation with a Goldfarb-Idnani dual active-set solver: the
 paper's baseline (docs/dense.md).
 
-DenseSolver(max_samples, settings=DenseSettings()) allocates about 4 (2 max_samples)^2
-doubles. solve(problem) returns a SolveStatus and releases the GIL. The condensed QP of
-the last form()/solve() (variables u = (u^x_0..u^x_{N-1}, u^y_0..u^y_{N-1}), eq. D.10):
-hessian() (2N, 2N), gradient() (2N,), constant(), constraint_matrix() (2N, 2N),
-constraint_lower() and constraint_upper() (2N,), all copies.)doc");
+DenseSolver(max_samples, settings=DenseSettings(), max_footsteps=8) allocates about
+4 (2 max_samples + 2 max_footsteps)^2 doubles. solve(problem) returns a SolveStatus and
+releases the GIL. The condensed QP of the last form()/solve() (variables
+v = (u^x_0..u^x_{N-1}, u^y_0..u^y_{N-1}, s_0, .., s_{m-1}), eq. D.10, D.20; n = 2N + 2m):
+hessian() (n, n), gradient() (n,), constant(), constraint_matrix() (n, n),
+constraint_lower() and constraint_upper() (n,), all copies.)doc");
   dense
-      .def(py::init([](int max_samples, const DenseSettings& settings) {
-             return new Dense(max_samples, settings);
+      .def(py::init([](int max_samples, const DenseSettings& settings, int max_footsteps) {
+             return new Dense(max_samples, settings, max_footsteps);
            }),
-           py::arg("max_samples"), py::arg("settings") = DenseSettings{})
+           py::arg("max_samples"), py::arg("settings") = DenseSettings{},
+           py::arg("max_footsteps") = int{DenseSolver::kDefaultFootsteps})
+      .def_property_readonly("footstep_capacity",
+                             [](Dense& s) {
+                               std::lock_guard<std::mutex> lock(s.mutex);
+                               return s.solver.footstep_capacity();
+                             },
+                             "The most footstep variables this solver accepts.")
       .def(
           "solve",
           [](Dense& s, Problem problem) {

@@ -34,6 +34,8 @@ from ._zmpc import (  # noqa: F401  (re-exported)
     DenseInfo,
     DenseSettings,
     DenseSolver,
+    FootstepShare,
+    FootstepVariable,
     InitialState,
     KktResiduals,
     PreviewSample,

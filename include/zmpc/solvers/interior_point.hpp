@@ -3,7 +3,9 @@
 // paper's log-barrier method (eq. 12-13) and a primal-dual Mehrotra predictor-corrector
 // method, both taking every Newton step through the block-tridiagonal Schur complement
 // S = E G^-1 E^T (eq. IP.8) factored by BlockTridiagonalSchur. Only the 2N ZMP components
-// are bounded; an infinite bound simply has no barrier term.
+// are bounded; an infinite bound simply has no barrier term. Optional footstep variables
+// (paper Sec. IV-C; docs/formulation.md Sec. 7) border the Newton system: one extra Schur
+// solve per shift component with the same factor, then a small dense system (eq. IP.21-26).
 
 #include <memory>
 
@@ -96,10 +98,16 @@ struct InteriorPointSettings {
   void validate() const;
 };
 
+/// The most footstep variables one interior-point solver can take (its reduced system on
+/// the shifts is a fixed-size matrix of twice this size, eq. IP.24).
+inline constexpr int kMaxInteriorPointFootsteps = 8;
+
 class InteriorPointSolver {
  public:
-  /// All memory for problems of up to max_samples samples is allocated here.
-  explicit InteriorPointSolver(int max_samples, InteriorPointSettings settings = {});
+  /// All memory for problems of up to max_samples samples and max_footsteps footstep
+  /// variables (at most kMaxInteriorPointFootsteps) is allocated here.
+  explicit InteriorPointSolver(int max_samples, InteriorPointSettings settings = {},
+                               int max_footsteps = 4);
   ~InteriorPointSolver();
   InteriorPointSolver(InteriorPointSolver&&) noexcept;
   InteriorPointSolver& operator=(InteriorPointSolver&&) noexcept;
@@ -111,18 +119,22 @@ class InteriorPointSolver {
   /// warm_start_margin, seeds the Sec. V-A recursion; its dynamics multipliers seed lambda
   /// and its bound multipliers z (the barrier method uses lambda and a smaller kappa_0).
   /// Columns beyond the guess's size, and non-finite entries, start at the rectangle centre
-  /// and with zero multipliers.
+  /// and with zero multipliers. With footstep variables, the guess's shifts and their
+  /// multipliers are used when its footstep count equals the problem's (else the shifts
+  /// start at 0, the planned footsteps).
   /// An empty guess (size 0) is a cold start. Measured on closed-loop walks: primal-dual
   /// 60% fewer Newton steps, barrier 25% fewer.
   SolveStatus solve(const Problem& problem, const Solution& guess);
 
   /// All fields: state, jerk, dynamics multipliers lambda, bound multipliers
-  /// mu = mu_lower - mu_upper (solution.hpp). After iteration_limit or numerical_failure:
-  /// the iterate with the smallest residual (it satisfies the bounds strictly and, both
+  /// mu = mu_lower - mu_upper (solution.hpp), footstep shifts s_i and their multipliers
+  /// nu_i (the sign convention of mu). After iteration_limit or numerical_failure: the
+  /// iterate with the smallest residual (it satisfies the bounds strictly and, both
   /// methods starting feasible with refined steps, normally the dynamics to rounding).
   const Solution& solution() const;
   /// The bounds whose barrier curvature z/s exceeds w_zmp at the returned point (eq. IP.17):
-  /// the interior point's guess of the active set, e.g. to hot-start ActiveSetSolver.
+  /// the interior point's guess of the active set, e.g. to hot-start ActiveSetSolver; the
+  /// shift bounds likewise (y / t > mu_i), a zero-width shift range by the sign of nu.
   const ActiveSet& active_set() const;
   /// iterations = Newton steps; added/removed unused.
   const SolveInfo& info() const;
@@ -130,6 +142,7 @@ class InteriorPointSolver {
   double final_barrier() const;
   const InteriorPointSettings& settings() const;
   int capacity() const;
+  int footstep_capacity() const;
 
  private:
   struct Workspace;

@@ -803,9 +803,7 @@ bool InteriorPointSolver::Workspace::border_solves() {
   if (nf == 0) return true;
   for (int l = 0; l < nf; ++l) {
     const int c = free_c[l];
-    Direction& b = border[static_cast<std::size_t>(l)];
-    newton(b, c);
-    refine_newton(b, true);
+    newton(border[static_cast<std::size_t>(l)], c);  // refined once combined (shift_step)
   }
   reduced.setZero(nf, nf);
   for (int l = 0; l < nf; ++l) {
@@ -831,7 +829,10 @@ bool InteriorPointSolver::Workspace::border_solves() {
 }
 
 // The shift step (eq. IP.25), after the base solve of d with ds = 0 (r~ in rt, rts):
-// M ds = -r~_s + sum_k G_k^T g_k dzbar0_k, then dv += V ds, dlambda += Lambda ds.
+// M ds = -r~_s + sum_k G_k^T g_k dzbar0_k, then dv += V ds, dlambda += Lambda ds, dw += W ds.
+// The border columns are not refined one by one: the combined step is (eq. IP.13), which
+// costs one pass instead of one per column and was as accurate on the tests' problems; its
+// corrections leave the shift rows a rounding-level residual for the next step.
 bool InteriorPointSolver::Workspace::shift_step(Direction& d) {
   if (m == 0) return true;
   d.sh.leftCols(m).setZero();
@@ -1131,6 +1132,7 @@ SolveStatus InteriorPointSolver::Workspace::run_primal_dual() {
     newton(step);
     refine_newton(step, false);
     if (!shift_step(step)) return reduced_failure();
+    if (nf > 0) refine_newton(step, false);  // the border columns, on the combined step
     slack_step(dsl, dsu, dtl, dtu);
     for (int j = 0; j < n; ++j)
       for (int a = 0; a < 2; ++a) {  // dz = (r_c - z ds) / s (eq. IP.9)
@@ -1239,6 +1241,7 @@ SolveStatus InteriorPointSolver::Workspace::run_barrier(bool warm) {
     newton(step);
     refine_newton(step, false);
     if (!shift_step(step)) return reduced_failure();
+    if (nf > 0) refine_newton(step, false);  // the border columns, on the combined step
     dzl.leftCols(n).setZero();
     dzu.leftCols(n).setZero();
     dyl.leftCols(m).setZero();

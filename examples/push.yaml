@@ -1,6 +1,7 @@
 # The straight walk with a lateral push: an impulse of 4 N s (0.1 m/s on 40 kg) towards
 # the left at mid single support on the right foot, with predefined footsteps. The walk
-# recovers; 5 N s still does, 6 N s makes it fall (summary.json "fell": true, exit code 3).
+# recovers; 5 N s still does, 5.5 N s makes it fall (summary.json "fell": true, exit code 3).
+# examples/push/: the family of pushes, with and without footstep adaptation.
 name: push
 robot:
   com_height: 0.8

@@ -5,7 +5,8 @@ usage: plot_walk.py DIR [--format png|svg]
 
 Reads DIR/trajectory.csv, footsteps.csv, solver.csv and summary.json; writes
   top_view.png     footprints (full foot and the safety-margin rectangle), ZMP, CoM and
-                   capture point paths;
+                   capture point paths; with footstep adaptation, the planned footprints
+                   (grey) and arrows to where the feet landed;
   time_series.png  x and y of the CoM and the ZMP against time with the support
                    rectangle's extent along each world axis, the ZMP in the support
                    rectangle's own frame against its bounds, and c^z when it varies;
@@ -92,6 +93,21 @@ def main():
     single = [i for i, r in enumerate(traj) if r["phase_kind"] == "single"]
     margin_half = (hx[single[0]], hy[single[0]]) if single else (hx[0], hy[0])
     foot = summary.get("foot")
+    # Footstep adaptation: the planned footprints in grey, an arrow to where each landed.
+    adapted = "planned_x" in steps[0] and any(
+        abs(float(r["x"]) - float(r["planned_x"])) > 1e-9 or
+        abs(float(r["y"]) - float(r["planned_y"])) > 1e-9 for r in steps)
+    if adapted:
+        for k, r in enumerate(steps):
+            px, py, pth = float(r["planned_x"]), float(r["planned_y"]), float(r["planned_theta"])
+            half = (foot["length"] / 2, foot["width"] / 2) if foot else margin_half
+            ox, oy = rectangle_outline(px, py, pth, *half)
+            ax.plot(ox, oy, color="0.55", lw=0.9, ls=(0, (2, 2)),
+                    label="planned footprint" if k == 0 else None)
+            x, y = float(r["x"]), float(r["y"])
+            if math.hypot(x - px, y - py) > 1e-3:
+                ax.annotate("", (x, y), (px, py),
+                            arrowprops=dict(arrowstyle="->", color="0.35", lw=0.8))
     for r in steps:
         x, y, th = float(r["x"]), float(r["y"]), float(r["theta"])
         color = "tab:blue" if r["side"] == "left" else "tab:red"
@@ -107,7 +123,8 @@ def main():
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(title + ": top view (left blue, right red; dashed: ZMP constraint)")
+    ax.set_title(title + ": top view (left blue, right red; dashed: ZMP constraint" +
+                 ("; grey: planned)" if adapted else ")"))
     ax.legend(loc="best", fontsize=8)
     ax.grid(True, lw=0.3)
     fig.tight_layout()

@@ -156,25 +156,22 @@ py::dict solver_table(const std::vector<SolveRecord>& qps, const std::string& la
   return t.done();
 }
 
-py::dict footstep_table(const WalkPlan& plan) {
-  const std::vector<Footstep>& f = plan.footsteps();
-  Table t(kFootstepColumns, f.size());
-  // index,side,x,y,theta,t_start,t_end
+py::dict footstep_table(const WalkSimulation& sim) {
+  const std::size_t n = sim.plan().footsteps().size();
+  Table t(kFootstepColumns, n);
+  // index,side,x,y,theta,t_start,t_end,planned_x,planned_y,planned_theta,shift_x,shift_y
+  std::vector<FootstepRow> rows;
+  for (std::size_t i = 0; i < n; ++i) rows.push_back(footstep_row(sim, static_cast<int>(i)));
   std::int64_t* index = t.integer(0);
-  t.text(1, [&](std::size_t i) { return to_string(f[i].side); });
-  double* x = t.real(2);
-  double* y = t.real(3);
-  double* theta = t.real(4);
-  double* start = t.real(5);
-  double* end = t.real(6);
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    const int k = static_cast<int>(i);
-    index[i] = k;
-    x[i] = f[i].x;
-    y[i] = f[i].y;
-    theta[i] = f[i].theta;
-    start[i] = to_seconds(plan.landing(k));
-    end[i] = to_seconds(plan.lift_off(k));
+  t.text(1, [&](std::size_t i) { return to_string(rows[i].side); });
+  double* col[10];
+  for (std::size_t c = 0; c < 10; ++c) col[c] = t.real(c + 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    const FootstepRow& f = rows[i];
+    index[i] = f.index;
+    const double v[10] = {f.x,         f.y,         f.theta,         f.t_start, f.t_end,
+                          f.planned_x, f.planned_y, f.planned_theta, f.shift_x, f.shift_y};
+    for (std::size_t c = 0; c < 10; ++c) col[c][i] = v[c];
   }
   return t.done();
 }
@@ -217,7 +214,7 @@ py::dict simulate(Scenario scenario) {
 
   py::dict out;
   out["trajectory"] = trajectory_table(ticks);
-  out["footsteps"] = footstep_table(sim->plan());
+  out["footsteps"] = footstep_table(*sim);
   out["solver"] = solver_table(qps, scenario.solver.label());
   out["summary_json"] = summary_json(scenario, sim->summary());
   out["summary_text"] = summary_text(scenario, sim->summary());

@@ -28,7 +28,8 @@ const char* const kTrajectoryColumns =
     "t,com_x,com_y,com_z,com_vx,com_vy,com_ax,com_ay,zmp_x,zmp_y,support_x,support_y,"
     "support_theta,support_min_x,support_max_x,support_min_y,support_max_y,jerk_x,jerk_y,"
     "push_vx,push_vy,capture_x,capture_y,fall_distance,zmp_violation,phase,phase_kind";
-const char* const kFootstepColumns = "index,side,x,y,theta,t_start,t_end";
+const char* const kFootstepColumns =
+    "index,side,x,y,theta,t_start,t_end,planned_x,planned_y,planned_theta,shift_x,shift_y";
 const char* const kSolverColumns =
     "t,solver,status,iterations,active_set_size,time_us,added,removed,samples,shift,hot,"
     "retried_cold,objective,kkt_relative,bound_violation,applied";
@@ -159,12 +160,11 @@ WalkSummary write_walk(const Scenario& scenario, const std::string& directory) {
 
   {
     CsvFile steps(partial("footsteps.csv"), kFootstepColumns);
-    const WalkPlan& plan = sim.plan();
-    for (std::size_t i = 0; i < plan.footsteps().size(); ++i) {
-      const Footstep& f = plan.footsteps()[i];
-      const int index = static_cast<int>(i);
-      steps.integer(index).text(to_string(f.side)).num(f.x).num(f.y).num(f.theta)
-          .num(to_seconds(plan.landing(index))).num(to_seconds(plan.lift_off(index)));
+    for (std::size_t i = 0; i < sim.plan().footsteps().size(); ++i) {
+      const FootstepRow f = footstep_row(sim, static_cast<int>(i));
+      steps.integer(f.index).text(to_string(f.side)).num(f.x).num(f.y).num(f.theta)
+          .num(f.t_start).num(f.t_end).num(f.planned_x).num(f.planned_y).num(f.planned_theta)
+          .num(f.shift_x).num(f.shift_y);
       steps.end_row();
     }
     steps.close();
@@ -228,6 +228,20 @@ std::string summary_json(const Scenario& sc, const WalkSummary& s) {
   j["foot"] = {{"length", sc.robot.foot.length},
                {"width", sc.robot.foot.width},
                {"safety_margin", sc.robot.foot.safety_margin}};
+  const FootstepAdaptation& a = sc.adaptation;
+  j["adaptation"] = {{"enabled", a.enabled}};
+  if (a.enabled) {
+    j["adaptation"]["weight"] = a.weight;
+    j["adaptation"]["shift_min"] = vec(a.shift_min);
+    j["adaptation"]["shift_max"] = vec(a.shift_max);
+    j["adaptation"]["footsteps"] =
+        a.max_footsteps > 0 ? json(a.max_footsteps) : json("all");
+    j["adaptation"]["freeze_before_landing_s"] = to_seconds(a.freeze_before);
+    j["adaptation"]["carry"] = a.carry;
+    j["adaptation"]["footsteps_landed_adapted"] = s.footsteps_landed_adapted;
+    j["adaptation"]["max_landing_shift_m"] = s.max_landing_shift;
+    j["adaptation"]["footstep_variables_max"] = s.footstep_variables_max;
+  }
   j["warnings"] = sc.warnings;
   // Non-finite numbers would make invalid JSON: replaced by null above or impossible.
   return j.dump(2, ' ', false, json::error_handler_t::replace);
@@ -257,6 +271,13 @@ std::string summary_text(const Scenario& sc, const WalkSummary& s) {
                 s.max_zmp_violation, s.max_qp_bound_violation, f.com.x(0), f.com.y(0),
                 f.com_z, f.com.velocity().norm(), s.at_rest ? ", at rest" : ", NOT at rest");
   out += buf;
+  if (sc.adaptation.enabled) {
+    std::snprintf(buf, sizeof buf,
+                  "  footstep adaptation (mu %.3g): %d footsteps landed moved, largest landing "
+                  "shift %.3f m\n",
+                  sc.adaptation.weight, s.footsteps_landed_adapted, s.max_landing_shift);
+    out += buf;
+  }
   if (s.fell) {
     std::snprintf(buf, sizeof buf,
                   "  fell at t = %.3f s: the capture point left the feet's hull by more than "

@@ -385,6 +385,42 @@ void parse_disturbances(const Field& f, Tick dt, const Robot& robot,
                    [](const Disturbance& a, const Disturbance& b) { return a.t < b.t; });
 }
 
+/// `adaptation:` (docs/walking.md, Sec. 11).
+void parse_adaptation(const Field& f, Tick dt, FootstepAdaptation& a) {
+  Map m(f, {"enabled", "weight", "shift", "footsteps", "freeze_before_landing", "carry"});
+  a.enabled = true;
+  if (auto v = m.get("enabled")) a.enabled = v->boolean();
+  if (auto v = m.get("weight")) {
+    a.weight = v->positive();
+    if (a.weight > 1e12) v->fail("must be at most 1e+12");
+  }
+  if (auto v = m.get("shift")) {
+    Map sm(*v, {"x", "y"});
+    const char* axes[2] = {"x", "y"};
+    for (int k = 0; k < 2; ++k) {
+      const Field r = sm.require(axes[k]);
+      if (!r.node().IsSequence() || r.node().size() != 2)
+        r.fail("must be a list of 2 numbers [min, max]");
+      const std::vector<Field> lim = r.items();
+      a.shift_min(k) = lim[0].in_range(-10.0, 0.0);
+      a.shift_max(k) = lim[1].in_range(0.0, 10.0);
+    }
+  }
+  if (auto v = m.get("footsteps")) {
+    if (v->node().IsScalar() && v->node().Scalar() == "all")
+      a.max_footsteps = 0;
+    else
+      a.max_footsteps = static_cast<int>(v->integer(1, kMaxActiveSetFootsteps));
+  }
+  if (auto v = m.get("freeze_before_landing")) {
+    a.freeze_before = v->ticks();
+    if (a.freeze_before < 0) v->fail("must be >= 0");
+    if (a.freeze_before % dt != 0)
+      v->fail("must be a multiple of control_period (" + fmt(to_seconds(dt)) + " s)");
+  }
+  if (auto v = m.get("carry")) a.carry = v->boolean();
+}
+
 void check_nesting(const std::string& text, const std::string& source) {
   // yaml-cpp recurses per nesting level; refuse absurd depths before it does.
   int depth = 0, worst = 0;
@@ -419,7 +455,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   const Field top(&sc.source, root, "", 0);
   try {
     Map m(top, {"name", "robot", "footsteps", "timing", "control_period", "preview", "height",
-                "weights", "solver", "disturbances", "fall"});
+                "weights", "solver", "disturbances", "fall", "adaptation"});
     if (auto v = m.get("name")) sc.name = v->text();
     parse_robot(m.require("robot"), sc.robot);
 
@@ -447,6 +483,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     if (auto v = m.get("weights")) parse_weights(*v, sc.weights);
     if (auto v = m.get("solver")) parse_solver(*v, sc.solver);
     if (auto v = m.get("disturbances")) parse_disturbances(*v, dt, sc.robot, sc.disturbances);
+    if (auto v = m.get("adaptation")) parse_adaptation(*v, dt, sc.adaptation);
     if (auto v = m.get("fall")) {
       Map f(*v, {"margin", "stop_after"});
       if (auto x = f.get("margin")) sc.fall.margin = x->in_range(0.0, 100.0);
@@ -500,6 +537,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
           fmt(to_seconds(sc.preview.period)) +
           " s): the objective weighs the short first sample like a full one, which delays "
           "the response and can make the walk fall (docs/walking.md, Sec. 5.4)");
+    if (sc.adaptation.enabled && sc.adaptation.freeze_before >= sc.timing.single_support)
+      sc.warnings.push_back(
+          "adaptation.freeze_before_landing (" + fmt(to_seconds(sc.adaptation.freeze_before)) +
+          " s) is not shorter than single_support (" +
+          fmt(to_seconds(sc.timing.single_support)) +
+          " s): a footstep freezes before its swing starts");
     const double acc = sc.height.max_vertical_acceleration();
     if (acc > 0.05 * kGravity)
       sc.warnings.push_back("the height profile accelerates the CoM vertically by up to " +

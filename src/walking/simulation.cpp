@@ -8,6 +8,13 @@
 namespace zmpc::walking {
 namespace {
 
+/// The adaptation the builder applies: "all" footsteps means as many as the solver takes.
+FootstepAdaptation effective(FootstepAdaptation a) {
+  if (a.enabled && (a.max_footsteps <= 0 || a.max_footsteps > kMaxActiveSetFootsteps))
+    a.max_footsteps = kMaxActiveSetFootsteps;
+  return a;
+}
+
 double cross(const Vector2& o, const Vector2& a, const Vector2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
@@ -83,12 +90,21 @@ double fall_region_distance(const WalkPlan& plan, Tick t, const Vector2& p) {
 
 WalkSimulation::WalkSimulation(const Scenario& scenario)
     : scenario_(scenario),
-      plan_(scenario.plan()),
-      builder_(scenario.preview, scenario.control_period),
-      solver_(scenario.preview.samples, scenario.solver.active_set) {
+      adaptation_(scenario.adaptation.enabled),
+      planned_(scenario.plan()),
+      reference_(planned_),
+      plan_(planned_),
+      builder_(scenario.preview, scenario.control_period, effective(scenario.adaptation)),
+      solver_(scenario.preview.samples, scenario.solver.active_set,
+              adaptation_ ? effective(scenario.adaptation).max_footsteps : 4) {
   const int n = scenario.preview.samples;
+  const std::size_t footsteps = plan_.footsteps().size();
   problem_.weights = scenario.weights;
   problem_.preview.resize(static_cast<std::size_t>(n));
+  shifts_.assign(footsteps, Vector2::Zero());
+  // At most every footstep is a variable: sized once, so that steps do not allocate.
+  problem_.footsteps.reserve(footsteps);
+  guess_.footstep_state.reserve(2 * footsteps);
   previous_times_.resize(static_cast<std::size_t>(n));
   fallback_times_.resize(static_cast<std::size_t>(n));
   fallback_jerk_.setZero(2, n);
@@ -156,15 +172,56 @@ Vector2 WalkSimulation::fallback_jerk(Tick t, Applied& applied) const {
   return Vector2::Zero();
 }
 
+// A footstep freezes at its freeze time (landing by default) where the last solution put
+// it; with carry, the rest of the plan (the reference and the walked one) moves with it.
+void WalkSimulation::freeze_footsteps() {
+  const int count = static_cast<int>(plan_.footsteps().size());
+  while (frozen_ < count && now_ >= scenario_.adaptation.freeze_time(reference_, frozen_)) {
+    const int f = frozen_++;
+    const Footstep pose = plan_.footsteps()[static_cast<std::size_t>(f)];
+    const Vector2 delta = pose.position() - reference_.footsteps()[f].position();
+    summary_.max_landing_shift = std::max(summary_.max_landing_shift, delta.norm());
+    if (delta.norm() > 1e-4) ++summary_.footsteps_landed_adapted;
+    reference_.move_footstep(f, pose, scenario_.adaptation.carry);
+    if (!scenario_.adaptation.carry) continue;
+    // The later feet: the new reference plus their current shifts (pure translations: the
+    // adapted pose keeps the angle).
+    for (int j = f + 1; j < count; ++j) {
+      const Footstep& r = reference_.footsteps()[static_cast<std::size_t>(j)];
+      const double c = std::cos(r.theta), sn = std::sin(r.theta);
+      const Vector2& s = shifts_[static_cast<std::size_t>(j)];
+      plan_.set_position(j, r.position() + Vector2(c * s.x() - sn * s.y(), sn * s.x() + c * s.y()));
+    }
+  }
+}
+
+// The walked plan takes the solution's shifts: footstep first + v goes to its reference
+// position plus R(theta) s_v (shifts relative to the reference, never to the last adapted
+// position: else mu's pull would make it drift tick after tick).
+void WalkSimulation::adopt_shifts(const Solution& sol) {
+  const int first = builder_.first_variable();
+  for (int v = 0; v < builder_.variable_count() && v < sol.footstep_count(); ++v) {
+    const int f = first + v;
+    const Vector2 s = sol.footstep_shift.col(v);
+    shifts_[static_cast<std::size_t>(f)] = s;
+    const Vector2 p = reference_.footsteps()[static_cast<std::size_t>(f)].position() +
+                      problem_.footsteps[static_cast<std::size_t>(v)].world_shift(s);
+    plan_.set_position(f, p);
+  }
+}
+
 void WalkSimulation::step(TickRecord& tick, SolveRecord& solve) {
+  if (adaptation_) freeze_footsteps();
   tick = record(now_);
   observe(tick);
   const int n = scenario_.preview.samples;
-  builder_.build(plan_, scenario_.height, now_, state_, problem_);
+  builder_.build(adaptation_ ? reference_ : plan_, scenario_.height, now_, state_, problem_);
+  const int m = problem_.footstep_count();
 
   solve = SolveRecord();
   solve.t = now_;
   solve.samples = n;
+  solve.footstep_variables = m;
   SolveStatus status;
   if (have_previous_ && scenario_.solver.hot_start) {
     // The old window's samples best matching the new ones in time (docs/walking.md 6.2).
@@ -174,6 +231,21 @@ void WalkSimulation::step(TickRecord& tick, SolveRecord& solve) {
     guess_ = solver_.active_set();
     guess_.shift(solve.shift, n);
     const Solution& old = solver_.solution();
+    // Footstep variables: those of feet frozen since then are gone from the front.
+    const int dropped = builder_.first_variable() - previous_first_;
+    guess_.drop_footsteps(dropped, m);
+    if (guess_solution_.footstep_shift.cols() != m) {
+      guess_solution_.footstep_shift.setZero(2, m);
+      guess_solution_.footstep_multiplier.setZero(2, m);
+    }
+    for (int v = 0; v < m; ++v) {
+      const int from = v + dropped;
+      const bool have = from >= 0 && from < old.footstep_count();
+      guess_solution_.footstep_shift.col(v) =
+          have ? Vector2(old.footstep_shift.col(from)) : Vector2::Zero();
+      guess_solution_.footstep_multiplier.col(v) =
+          have ? Vector2(old.footstep_multiplier.col(from)) : Vector2::Zero();
+    }
     for (int k = 0; k < n; ++k) {
       const int from = std::min(k + solve.shift, n - 1);
       guess_solution_.jerk.col(k) = old.jerk.col(from);
@@ -217,13 +289,16 @@ void WalkSimulation::step(TickRecord& tick, SolveRecord& solve) {
     fallback_start_ = now_;
     std::copy(builder_.times().begin(), builder_.times().end(), fallback_times_.begin());
     fallback_jerk_ = sol.jerk;
+    if (adaptation_) adopt_shifts(sol);
   } else {
     u = fallback_jerk(now_, solve.applied);
   }
   // Hot start only from a solved QP.
   have_previous_ = status == SolveStatus::solved;
-  if (have_previous_)
+  if (have_previous_) {
     std::copy(builder_.times().begin(), builder_.times().end(), previous_times_.begin());
+    previous_first_ = builder_.first_variable();
+  }
 
   // Statistics.
   ++summary_.qps;
@@ -243,6 +318,7 @@ void WalkSimulation::step(TickRecord& tick, SolveRecord& solve) {
   iterations_sum_ += solve.iterations;
   summary_.iterations_max = std::max(summary_.iterations_max, solve.iterations);
   summary_.active_set_max = std::max(summary_.active_set_max, solve.active_set_size);
+  summary_.footstep_variables_max = std::max(summary_.footstep_variables_max, m);
 
   // Apply u for one control period, exactly (the jerk is constant over the first sample,
   // which lasts at least one control period).
@@ -280,6 +356,26 @@ void WalkSimulation::finish_summary() {
   for (double t : solve_times_) sum += t;
   summary_.solve_time_mean_us = sum / static_cast<double>(solve_times_.size());
   summary_.iterations_mean = iterations_sum_ / static_cast<double>(solve_times_.size());
+}
+
+FootstepRow footstep_row(const WalkSimulation& sim, int i) {
+  const std::size_t k = static_cast<std::size_t>(i);
+  const Footstep& f = sim.plan().footsteps()[k];
+  const Footstep& p = sim.planned().footsteps()[k];
+  FootstepRow r;
+  r.index = i;
+  r.side = f.side;
+  r.x = f.x;
+  r.y = f.y;
+  r.theta = f.theta;
+  r.t_start = to_seconds(sim.plan().landing(i));
+  r.t_end = to_seconds(sim.plan().lift_off(i));
+  r.planned_x = p.x;
+  r.planned_y = p.y;
+  r.planned_theta = p.theta;
+  r.shift_x = sim.footstep_shifts()[k].x();
+  r.shift_y = sim.footstep_shifts()[k].y();
+  return r;
 }
 
 WalkSummary run_walk(const Scenario& scenario,

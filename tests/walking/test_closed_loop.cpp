@@ -131,8 +131,11 @@ void check_outputs(const Walk& w) {
     SCOPED_TRACE(::testing::Message() << "footstep " << i);
     EXPECT_EQ(fs_.num(i, "index"), static_cast<double>(i));
     EXPECT_EQ(fs_.text(i, "side"), plan[i].side == Side::left ? "left" : "right");
-    EXPECT_EQ(fs_.num(i, "x"), plan[i].x);
-    EXPECT_EQ(fs_.num(i, "y"), plan[i].y);
+    EXPECT_EQ(fs_.num(i, "planned_x"), plan[i].x);
+    EXPECT_EQ(fs_.num(i, "planned_y"), plan[i].y);
+    EXPECT_NEAR(std::remainder(fs_.num(i, "planned_theta") - plan[i].theta, 2 * kPi), 0.0,
+                1e-12);
+    // Adaptation moves feet, never turns them.
     EXPECT_NEAR(std::remainder(fs_.num(i, "theta") - plan[i].theta, 2 * kPi), 0.0, 1e-12);
     // Footstep i >= 2 lands at the end of the single support on i - 1 and lifts off at the
     // start of the single support on i + 1.
@@ -141,6 +144,34 @@ void check_outputs(const Walk& w) {
     const double lift = i + 1 <= n - 2 ? di + id * (ss + ds) : end;
     EXPECT_NEAR(fs_.num(i, "t_start"), land, 1e-9);
     EXPECT_NEAR(fs_.num(i, "t_end"), lift, 1e-9);
+  }
+  // Where the feet went. Fixed: as planned. Adapted (docs/walking.md, Sec. 11): footstep i
+  // lands at its reference plus R(theta_i) s_i, the reference being the plan carried by
+  // every earlier frozen footstep's own shift, so x_i - planned_i = sum_{j <= i} Delta r_j
+  // over the frozen j (and i itself); every s_i within the kinematic limits.
+  const FootstepAdaptation& ad = w.scenario.adaptation;
+  const double t_last = tr.num(tr.size() - 1, "t");
+  Vector2 carried = Vector2::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    SCOPED_TRACE(::testing::Message() << "footstep " << i);
+    const Vector2 s(fs_.num(i, "shift_x"), fs_.num(i, "shift_y"));
+    const Vector2 moved(fs_.num(i, "x") - fs_.num(i, "planned_x"),
+                        fs_.num(i, "y") - fs_.num(i, "planned_y"));
+    if (!ad.enabled || i < 2) {
+      EXPECT_EQ(s, Vector2::Zero());
+      EXPECT_EQ(moved, Vector2::Zero());
+      continue;
+    }
+    const double th = plan[i].theta;
+    const Vector2 delta(std::cos(th) * s.x() - std::sin(th) * s.y(),
+                        std::sin(th) * s.x() + std::cos(th) * s.y());
+    EXPECT_LE((moved - (carried + delta)).lpNorm<Eigen::Infinity>(), 1e-12);
+    for (int a = 0; a < 2; ++a) {
+      EXPECT_GE(s(a), ad.shift_min(a) - 1e-9) << "axis " << a;
+      EXPECT_LE(s(a), ad.shift_max(a) + 1e-9) << "axis " << a;
+    }
+    const bool frozen = t_last + 1e-9 >= fs_.num(i, "t_start") - to_seconds(ad.freeze_before);
+    if (frozen && ad.carry) carried += delta;
   }
   // In single support the rectangle is the stance footprint shrunk by the margin, and that
   // footprint is the only one on the ground.
@@ -330,6 +361,54 @@ TEST(ClosedLoop, StrongPushFallsAndIsReported) {
       EXPECT_DOUBLE_EQ(w.trajectory.num(i, "push_vy"), s.disturbances[0].delta_velocity.y());
     }
   EXPECT_TRUE(seen);
+}
+
+// Push recovery (issue 8; examples/push/, docs/walking.md Sec. 11.4): a lateral push of
+// 7 N s at mid single support on footstep 3 makes the fixed-footstep walk fall; with
+// footstep adaptation the same walk recovers, stepping the next (left) foot outwards, towards
+// the push, within the kinematic limits.
+std::string push_path(const std::string& name) {
+  return std::string(ZMPC_EXAMPLES_DIR) + "/push/" + name + ".yaml";
+}
+
+TEST(ClosedLoop, AdaptationRecoversAPushTheFixedWalkFallsAt) {
+  const Scenario fixed = load_scenario(push_path("fixed_7.0"));
+  const Scenario adaptive = load_scenario(push_path("adaptive_7.0"));
+  ASSERT_FALSE(fixed.adaptation.enabled);
+  ASSERT_TRUE(adaptive.adaptation.enabled);
+  // The same walk and push otherwise.
+  ASSERT_EQ(fixed.disturbances.size(), 1u);
+  ASSERT_EQ(adaptive.disturbances.size(), 1u);
+  EXPECT_EQ(fixed.disturbances[0].t, adaptive.disturbances[0].t);
+  EXPECT_EQ(fixed.disturbances[0].delta_velocity, adaptive.disturbances[0].delta_velocity);
+  EXPECT_DOUBLE_EQ(fixed.disturbances[0].delta_velocity.y() * fixed.robot.mass, 7.0);
+  EXPECT_EQ(fixed.footsteps.size(), adaptive.footsteps.size());
+
+  const Walk wf = walk(fixed, "push7_fixed");
+  check_outputs(wf);
+  EXPECT_TRUE(wf.json["fell"].get<bool>());
+  EXPECT_FALSE(wf.json["finished_plan"].get<bool>());
+
+  const Walk wa = walk(adaptive, "push7_adaptive");
+  check_outputs(wa);  // the landings within the shift limits, the carry identity
+  check_success(wa);  // walks to the end, every QP solved, at rest between the last feet
+  EXPECT_FALSE(wa.json["fell"].get<bool>());
+  EXPECT_EQ(wa.json["fall"]["max_distance_m"].get<double>(), 0.0);
+  EXPECT_TRUE(wa.json["adaptation"]["enabled"].get<bool>());
+  // The first footstep to land after the push (4, left) stepped outwards by centimetres.
+  const Tick push_t = adaptive.disturbances[0].t;
+  std::size_t first_after = 0;
+  while (first_after < wa.footsteps.size() &&
+         wa.footsteps.num(first_after, "t_start") * 1e6 <= static_cast<double>(push_t))
+    ++first_after;
+  ASSERT_EQ(first_after, 4u);
+  EXPECT_EQ(wa.footsteps.text(4, "side"), "left");
+  EXPECT_GT(wa.footsteps.num(4, "shift_y"), 0.02);
+  EXPECT_GT(wa.json["adaptation"]["max_landing_shift_m"].get<double>(), 0.02);
+  // Before the push the QP kept to the plan (a few millimetres at mu = 3e6).
+  for (std::size_t i = 2; i < 4; ++i)
+    EXPECT_LT(std::hypot(wa.footsteps.num(i, "shift_x"), wa.footsteps.num(i, "shift_y")), 0.01)
+        << i;
 }
 
 TEST(ClosedLoop, FailedQpsAreCountedAndDoNotCrash) {

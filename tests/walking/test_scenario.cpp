@@ -240,6 +240,71 @@ TEST(Scenario, HeightProfileAndSolver) {
             std::string::npos);
 }
 
+TEST(Scenario, AdaptationIsOffByDefaultAndParsedStrictly) {
+  const Scenario off = parse_scenario(kBase, "walk.yaml");
+  EXPECT_FALSE(off.adaptation.enabled);
+  const std::string with = std::string(kBase) +
+                           "adaptation:\n  weight: 500\n"
+                           "  shift: {x: [-0.15, 0.15], y: [-0.05, 0.1]}\n"
+                           "  footsteps: 2\n  freeze_before_landing: 0.1\n  carry: false\n";
+  const Scenario s = parse_scenario(with, "walk.yaml");
+  const FootstepAdaptation& a = s.adaptation;
+  EXPECT_TRUE(a.enabled);
+  EXPECT_DOUBLE_EQ(a.weight, 500.0);
+  EXPECT_EQ(a.shift_min, Vector2(-0.15, -0.05));
+  EXPECT_EQ(a.shift_max, Vector2(0.15, 0.1));
+  EXPECT_EQ(a.max_footsteps, 2);
+  EXPECT_EQ(a.freeze_before, 100000);
+  EXPECT_FALSE(a.carry);
+  // Defaults: the section alone switches it on, all footsteps, freeze at landing, carry.
+  const Scenario d = parse_scenario(std::string(kBase) + "adaptation: {weight: 1000}\n", "w");
+  EXPECT_TRUE(d.adaptation.enabled);
+  EXPECT_EQ(d.adaptation.max_footsteps, 0);
+  EXPECT_EQ(d.adaptation.freeze_before, 0);
+  EXPECT_TRUE(d.adaptation.carry);
+  EXPECT_EQ(parse_scenario(std::string(kBase) + "adaptation: {footsteps: all}\n", "w")
+                .adaptation.max_footsteps,
+            0);
+  EXPECT_FALSE(parse_scenario(std::string(kBase) + "adaptation: {enabled: false}\n", "w")
+                   .adaptation.enabled);
+  auto error = [&](const std::string& section) {
+    return error_of(std::string(kBase) + "adaptation:\n" + section);
+  };
+  EXPECT_NE(error("  weight: -1\n").find("walk.yaml:21: adaptation.weight = -1: must be positive"),
+            std::string::npos)
+      << error("  weight: -1\n");
+  EXPECT_NE(error("  wieght: 1\n").find("adaptation.wieght: unknown key"), std::string::npos);
+  EXPECT_NE(error("  shift: {x: [0.05, 0.1], y: [-0.1, 0.1]}\n")
+                .find("adaptation.shift.x[0] = 0.05: must be in [-10, 0]"),
+            std::string::npos);
+  EXPECT_NE(error("  shift: {x: [-0.1, -0.05], y: [-0.1, 0.1]}\n")
+                .find("adaptation.shift.x[1] = -0.05: must be in [0, 10]"),
+            std::string::npos);
+  EXPECT_NE(error("  shift: {x: [-0.1, 0.1]}\n").find("adaptation.shift: missing key 'y'"),
+            std::string::npos);
+  EXPECT_NE(error("  shift: {x: [-0.1], y: [-0.1, 0.1]}\n")
+                .find("adaptation.shift.x: must be a list of 2 numbers [min, max]"),
+            std::string::npos);
+  EXPECT_NE(error("  shift: {x: [-0.1, .inf], y: [-0.1, 0.1]}\n").find("must be finite"),
+            std::string::npos);
+  EXPECT_NE(error("  footsteps: 0\n").find("adaptation.footsteps = 0: must be in [1, "),
+            std::string::npos);
+  EXPECT_NE(error("  footsteps: some\n").find("adaptation.footsteps = some: must be an integer"),
+            std::string::npos);
+  EXPECT_NE(error("  freeze_before_landing: 0.01\n")
+                .find("adaptation.freeze_before_landing = 0.01: must be a multiple of "
+                      "control_period"),
+            std::string::npos);
+  EXPECT_NE(error("  freeze_before_landing: -0.02\n").find("must be >= 0"), std::string::npos);
+  EXPECT_NE(error("  carry: 2\n").find("adaptation.carry = 2: must be true or false"),
+            std::string::npos);
+  // Valid but doubtful: freezing before the swing starts.
+  const Scenario late =
+      parse_scenario(std::string(kBase) + "adaptation: {freeze_before_landing: 0.7}\n", "w");
+  ASSERT_EQ(late.warnings.size(), 1u);
+  EXPECT_NE(late.warnings[0].find("freezes before its swing starts"), std::string::npos);
+}
+
 TEST(Scenario, WarnsAboutShortPreviews) {
   const Scenario s = parse_scenario(replaced("samples: 75", "samples: 20"), "walk.yaml");
   ASSERT_EQ(s.warnings.size(), 1u);
@@ -278,7 +343,9 @@ TEST(Scenario, RandomEditsParseOrFailCleanly) {
   std::mt19937 rng(12345);
   const std::string base = std::string(kBase) +
                            "height:\n  knots: [{t: 0, z: 0.8}, {t: 2, z: 0.7}]\n"
-                           "disturbances:\n  - {t: 1.5, impulse: [0, 8]}\n";
+                           "disturbances:\n  - {t: 1.5, impulse: [0, 8]}\n"
+                           "adaptation:\n  weight: 500\n  shift: {x: [-0.1, 0.15], y: [-0.05, 0.1]}\n"
+                           "  footsteps: 2\n  freeze_before_landing: 0.1\n";
   const char alphabet[] = "0123456789.-e:,[]{}# \nabcxyz";
   int parsed = 0, rejected = 0;
   for (int trial = 0; trial < 3000; ++trial) {
@@ -295,11 +362,13 @@ TEST(Scenario, RandomEditsParseOrFailCleanly) {
     try {
       const Scenario sc = parse_scenario(text, "fuzz.yaml");
       const WalkPlan plan = sc.plan();
-      PreviewBuilder builder(sc.preview, sc.control_period);
+      PreviewBuilder builder(sc.preview, sc.control_period, sc.adaptation);
       Problem p;
       p.weights = sc.weights;
-      builder.build(plan, sc.height, 0, CoMState{}, p);
-      EXPECT_TRUE(check_problem(p).ok) << check_problem(p).message << "\n" << text;
+      for (Tick now : {Tick{0}, Tick{1500000}}) {
+        builder.build(plan, sc.height, now, CoMState{}, p);
+        EXPECT_TRUE(check_problem(p).ok) << check_problem(p).message << "\n" << text;
+      }
       ++parsed;
     } catch (const std::invalid_argument& e) {
       EXPECT_EQ(std::string(e.what()).rfind("fuzz.yaml", 0), 0u) << e.what();

@@ -119,6 +119,27 @@ TEST(WalkCli, AFallExitsWith3) {
   EXPECT_TRUE(j["fell"].get<bool>());
 }
 
+// With footstep adaptation too: a push beyond what adapted steps recover reports a fall and
+// exits 3; one they recover exits 0 (examples/push/, docs/walking.md Sec. 11.4).
+TEST(WalkCli, AdaptiveWalkReportsAFallOrWalks) {
+  const std::string dir = std::string(ZMPC_EXAMPLES_DIR) + "/push/";
+  const fs::path out = fresh_dir("adaptive_fall");
+  const CliRun r = zmpc("walk '" + dir + "adaptive_10.0.yaml' --out '" + out.string() +
+                         "' --no-plots",
+                     "adaptive_fall");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("the walk fell at t = "), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_TRUE(j["fell"].get<bool>());
+  EXPECT_TRUE(j["adaptation"]["enabled"].get<bool>());
+  const fs::path ok = fresh_dir("adaptive_walks");
+  const CliRun w = zmpc("walk '" + dir + "adaptive_9.0.yaml' --out '" + ok.string() +
+                         "' --no-plots",
+                     "adaptive_walks");
+  EXPECT_EQ(w.exit_code, 0) << w.err;
+  EXPECT_FALSE(nlohmann::json::parse(slurp(ok / "summary.json"))["fell"].get<bool>());
+}
+
 TEST(WalkCli, PlotsOrAWarning) {
   // Without a usable interpreter: a warning, not an error.
   const fs::path out = fresh_dir("nopython");

@@ -47,7 +47,7 @@ struct PreviewSettings {
 /// Sec. 11). Disabled: the problems have no footstep variables.
 struct FootstepAdaptation {
   bool enabled = false;
-  double weight = 1000.0;  ///< mu: the objective gains (mu/2)|s_i|^2
+  double weight = 3e6;  ///< mu: the objective gains (mu/2)|s_i|^2 (docs/walking.md 11.3)
   /// Kinematic limits on the shift s_i, in the footstep's frame, around its planned
   /// position (each range contains 0).
   Vector2 shift_min = Vector2(-0.1, -0.1);

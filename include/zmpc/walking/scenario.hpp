@@ -61,6 +61,8 @@ struct Scenario {
   SolverChoice solver;
   std::vector<Disturbance> disturbances;  ///< sorted by time
   FallCriterion fall;
+  /// Footstep adaptation (`adaptation:`, docs/walking.md, Sec. 11); off without the section.
+  FootstepAdaptation adaptation;
   /// Things that are valid but doubtful (e.g. a preview shorter than one step).
   std::vector<std::string> warnings;
 

@@ -1,7 +1,8 @@
 #pragma once
 // The closed loop: one QP per control step, the first jerk applied for one control period
 // by exact integration, hot start from the shifted previous solution (docs/walking.md,
-// Sec. 6), impulse disturbances, and the fall criterion (Sec. 8).
+// Sec. 6), impulse disturbances, the fall criterion (Sec. 8) and footstep adaptation
+// (Sec. 11).
 
 #include <functional>
 #include <vector>
@@ -44,6 +45,7 @@ struct SolveRecord {
   SolveStatus status = SolveStatus::not_run;
   int iterations = 0, added = 0, removed = 0, active_set_size = 0;
   int samples = 0;
+  int footstep_variables = 0;  ///< adaptable footsteps in the QP (adaptation)
   int shift = 0;               ///< samples the hot-start guess was shifted by
   bool hot = false;            ///< hot started (else cold)
   bool retried_cold = false;   ///< the hot start failed and a cold solve followed
@@ -72,6 +74,10 @@ struct WalkSummary {
   Tick fall_time = -1;
   double max_fall_distance = 0.0;
   bool at_rest = false;        ///< |cdot| <= 1e-3 m/s and |cddot| <= 1e-2 m/s^2 at the end
+  // Footstep adaptation (zero without it).
+  int footsteps_landed_adapted = 0;  ///< landed (frozen) with a shift above 0.1 mm
+  double max_landing_shift = 0.0;    ///< the largest |Delta r| of a frozen footstep [m]
+  int footstep_variables_max = 0;    ///< the most footstep variables in one QP
 };
 
 class WalkSimulation {
@@ -90,9 +96,20 @@ class WalkSimulation {
 
   const WalkSummary& summary() const { return summary_; }
   const Scenario& scenario() const { return scenario_; }
+  /// The plan walked: with adaptation, the footsteps where they land (frozen) or will land
+  /// (the last solution's shifts); the fall region and footsteps.csv use it.
   const WalkPlan& plan() const { return plan_; }
-  /// Mutable, for footstep adaptation: moved footsteps apply from the next step on.
-  WalkPlan& plan() { return plan_; }
+  /// Mutable, for moving footsteps by hand: moved footsteps apply from the next step on.
+  /// (With adaptation the QP's reference is reference(): move that one.)
+  WalkPlan& plan() { return adaptation_ ? reference_ : plan_; }
+  /// With adaptation: the plan the QP's shifts are relative to, i.e. the scenario's plan
+  /// with the landed adaptations carried (WalkPlan::move_footstep); else plan().
+  const WalkPlan& reference() const { return adaptation_ ? reference_ : plan_; }
+  /// The scenario's plan, never moved.
+  const WalkPlan& planned() const { return planned_; }
+  /// Per footstep: the shift s_i (its own frame) of its last adaptation, relative to
+  /// reference() at the time (final once it has frozen); zero if never adapted.
+  const std::vector<Vector2>& footstep_shifts() const { return shifts_; }
   const Problem& problem() const { return problem_; }
   const PreviewBuilder& preview() const { return builder_; }
   const ActiveSetSolver& solver() const { return solver_; }
@@ -103,9 +120,17 @@ class WalkSimulation {
   void observe(const TickRecord& r);
   void finish_summary();
   Vector2 fallback_jerk(Tick t, Applied& applied) const;
+  void freeze_footsteps();
+  void adopt_shifts(const Solution& sol);
 
   Scenario scenario_;
-  WalkPlan plan_;
+  bool adaptation_ = false;
+  WalkPlan planned_;    // the scenario's
+  WalkPlan reference_;  // adaptation: what the shifts are relative to
+  WalkPlan plan_;       // walked
+  std::vector<Vector2> shifts_;
+  int frozen_ = 2;      // footsteps below are frozen
+  int previous_first_ = 2;  // the last solved QP's first footstep variable
   PreviewBuilder builder_;
   ActiveSetSolver solver_;
   Problem problem_;
@@ -139,5 +164,17 @@ WalkSummary run_walk(const Scenario& scenario,
 /// rectangles (no safety margin) of the feet on the ground and of the next footstep.
 /// Returns the distance from p to it (0 inside).
 double fall_region_distance(const WalkPlan& plan, Tick t, const Vector2& p);
+
+/// The footsteps.csv row values of footstep i of a simulation: the columns of
+/// kFootstepColumns (index, side, x, y, theta, t_start, t_end, planned_x, planned_y,
+/// planned_theta, shift_x, shift_y).
+struct FootstepRow {
+  int index = 0;
+  Side side = Side::left;
+  double x = 0.0, y = 0.0, theta = 0.0, t_start = 0.0, t_end = 0.0;
+  double planned_x = 0.0, planned_y = 0.0, planned_theta = 0.0;
+  double shift_x = 0.0, shift_y = 0.0;
+};
+FootstepRow footstep_row(const WalkSimulation& sim, int i);
 
 }  // namespace zmpc::walking

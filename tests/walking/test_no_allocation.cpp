@@ -66,7 +66,8 @@ TEST(WalkingNoAllocation, PreviewBuild) {
 }
 
 TEST(WalkingNoAllocation, ControlSteps) {
-  for (const char* name : {"straight", "fast_control", "push"}) {
+  // push/adaptive_7.0: footstep adaptation (variables appear, freeze and carry the plan).
+  for (const char* name : {"straight", "fast_control", "push", "push/adaptive_7.0"}) {
     const Scenario s = load_scenario(example(name));
     WalkSimulation sim(s);
     TickRecord tick;

@@ -174,6 +174,13 @@ namespace {
 // The pair kernels of the decoupled rows (x axis in lane 0, y in lane 1).
 using Pair = Eigen::Array2d;
 
+// Many small Eigen expressions: without this GCC leaves some of them as calls.
+#if defined(__GNUC__)
+#define ZMPC_FLATTEN __attribute__((flatten))
+#else
+#define ZMPC_FLATTEN
+#endif
+
 Pair load_pair(const double* b, int j) { return Pair(b[j], b[j + 3]); }
 void store_pair(double* b, int j, const Pair& v) { b[j] = v(0), b[j + 3] = v(1); }
 
@@ -201,7 +208,7 @@ bool positive_finite(const Pair& x) {
 // A decoupled block row, both axes at once (eq. 5.5-5.6 in the form S = K M K^T):
 // M_i = S_ii - K_{i,i-1} S_{i,i-1}^T, its LDL^T (no square roots), M_i^-1 and
 // K_{i+1,i} = S_{i+1,i} M_i^-1 with S_{i+1,i} = -A_{i+1} W_{i+1}.
-bool BlockTridiagonalSchur::factor_decoupled(int i) {
+ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
   const SchurStage& s = stage(i);
   const SampleDynamics& d = s.dynamics;
   const RotatedWeights w = rotated(s);
@@ -299,7 +306,7 @@ bool BlockTridiagonalSchur::factor(int first) {
 
 // S x = b by S = K M K^T on the decoupled rows (K z = b, w = M^-1 z, K^T x = w: each step
 // one 3x3 product on the critical path, no divisions) and by L L^T on the coupled ones.
-void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
+ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   const int c = first_coupled_ < n_ ? first_coupled_ : n_;
   Pair z0 = Pair::Zero(), z1 = Pair::Zero(), z2 = Pair::Zero();  // z of the previous row
   for (int i = 0; i < c; ++i) {  // forward over the decoupled rows

@@ -6,8 +6,11 @@ with predefined footsteps (fixed_J.yaml) and with footstep adaptation (adaptive_
 usage: push_family.py generate [DIR]          write the YAML files (default: this folder)
        push_family.py measure ZMPC OUT [DIR]  walk each with the `zmpc` binary ZMPC into
                                               OUT/<name>/ and print the table
+       push_family.py mu ZMPC OUT MU...       for each mu: the largest shift without a push
+                                              and the largest push survived, 4 .. 12 N s
 """
 
+import csv
 import json
 import os
 import subprocess
@@ -39,6 +42,41 @@ def name(variant, impulse):
     return "%s_%.1f" % (variant, impulse)
 
 
+def walk(zmpc, text, directory):
+    """Walks the scenario text in directory; its summary.json and footsteps.csv rows."""
+    os.makedirs(directory, exist_ok=True)
+    path = os.path.join(directory, "scenario.yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    run = subprocess.run([zmpc, "walk", path, "--out", directory, "--no-plots", "--quiet"],
+                         capture_output=True, text=True)
+    with open(os.path.join(directory, "summary.json")) as f:
+        s = json.load(f)
+    if s["fell"] != (run.returncode == 3):
+        sys.exit("%s: exit code %d but fell = %s" % (path, run.returncode, s["fell"]))
+    with open(os.path.join(directory, "footsteps.csv"), newline="") as f:
+        return s, list(csv.DictReader(f))
+
+
+def mu_sweep(zmpc, out, mus):
+    print("| mu | largest shift without a push [m] | largest push survived [N s] |"
+          " first fall [N s] |")
+    print("| --- | --- | --- | --- |")
+    for mu in mus:
+        def text(j):
+            return scenario("adaptive", j).replace("weight: 3.0e6", "weight: %s" % mu)
+        _, rows = walk(zmpc, text(0.0), os.path.join(out, "mu_%s_0" % mu))
+        unpushed = max(max(abs(float(r["shift_x"])), abs(float(r["shift_y"]))) for r in rows)
+        survived, first_fall = None, None
+        for j in [x / 2.0 for x in range(8, 25)]:
+            s, _ = walk(zmpc, text(j), os.path.join(out, "mu_%s_%.1f" % (mu, j)))
+            if not s["fell"]:
+                survived = j
+            elif first_fall is None:
+                first_fall = j
+        print("| %s | %.3f | %s | %s |" % (mu, unpushed, survived, first_fall))
+
+
 def scenario(variant, impulse):
     text = base_text()
     text = text.replace("name: push\n", "name: push_%s\n" % name(variant, impulse))
@@ -53,6 +91,7 @@ def scenario(variant, impulse):
 
 
 def generate(directory):
+    os.makedirs(directory, exist_ok=True)
     for variant in ("fixed", "adaptive"):
         for j in IMPULSES:
             path = os.path.join(directory, name(variant, j) + ".yaml")
@@ -97,6 +136,8 @@ def main():
         generate(args[1] if len(args) == 2 else HERE)
     elif args and args[0] == "measure" and 3 <= len(args) <= 4:
         measure(args[1], args[2], args[3] if len(args) == 4 else HERE)
+    elif args and args[0] == "mu" and len(args) >= 4:
+        mu_sweep(args[1], args[2], args[3:])
     else:
         sys.exit(__doc__)
 

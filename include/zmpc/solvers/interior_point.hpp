@@ -134,7 +134,8 @@ class InteriorPointSolver {
   const Solution& solution() const;
   /// The bounds whose barrier curvature z/s exceeds w_zmp at the returned point (eq. IP.17):
   /// the interior point's guess of the active set, e.g. to hot-start ActiveSetSolver; the
-  /// shift bounds likewise (y / t > mu_i), a zero-width shift range by the sign of nu.
+  /// shift bounds likewise (y / t > mu_i + w_zmp sum_k a_ki^2, eq. IP.26), a zero-width
+  /// shift range by the sign of nu.
   const ActiveSet& active_set() const;
   /// iterations = Newton steps; added/removed unused.
   const SolveInfo& info() const;

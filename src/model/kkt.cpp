@@ -27,10 +27,10 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s) {
 KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const Weights& w) {
   KktResiduals r;
   const int n = p.size();
-  const int m = p.footstep_count();
+  const int footsteps = p.footstep_count();
   if (s.size() != n || s.jerk.cols() != n || s.dynamics_multiplier.cols() != n ||
-      s.bound_multiplier.cols() != n || s.footstep_shift.cols() != m ||
-      s.footstep_multiplier.cols() != m) {
+      s.bound_multiplier.cols() != n || s.footstep_shift.cols() != footsteps ||
+      s.footstep_multiplier.cols() != footsteps) {
     r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
     r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
     return r;
@@ -61,7 +61,7 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
     }
 
     // Stationarity in x_k, eq. (2.5): Q x + q - lambda_k + A_k^T lambda_{k+1} - Rbar_k mu_k.
-    const Vector2 shift = m > 0 ? p.support_shift(k, s.footstep_shift) : Vector2::Zero();
+    const Vector2 shift = footsteps > 0 ? p.support_shift(k, s.footstep_shift) : Vector2::Zero();
     const Vector2 ref = q.zmp_ref + shift;
     Vector6 grad_f = q_diag.cwiseProduct(x);
     grad_f(0) -= w.zmp * ref.x();
@@ -124,7 +124,7 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
   // Stationarity in s_i, eq. (7.3): mu_i s_i + sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k) - nu_i
   // with e_k = z_k - zref_k - shift_k; one pass over the samples per footstep (O(N m), no
   // allocation: solvers call this inside solve()).
-  for (int i = 0; i < m; ++i) {
+  for (int i = 0; i < footsteps; ++i) {
     const FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
     const double ci = std::cos(f.theta), si_ = std::sin(f.theta);
     Vector2 sum = Vector2::Zero();

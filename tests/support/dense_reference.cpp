@@ -85,10 +85,10 @@ DenseReference solve_with_fixed_bounds(const Problem& p, const ActiveSet& workin
   }
   for (int i = 0; i < nf && footstep_working; ++i) {
     for (int a = 0; a < 2; ++a) {
-      const BoundState b = working.footstep(i, a);
-      if (b == BoundState::free) continue;
+      const BoundState side = working.footstep(i, a);
+      if (side == BoundState::free) continue;
       c(row, nu + 2 * i + a) = 1.0;
-      rhs(row) = b == BoundState::lower ? p.footsteps[i].shift_min(a) : p.footsteps[i].shift_max(a);
+      rhs(row) = side == BoundState::lower ? p.footsteps[i].shift_min(a) : p.footsteps[i].shift_max(a);
       ++row;
     }
   }
@@ -135,12 +135,12 @@ DenseReference solve_with_fixed_bounds(const Problem& p, const ActiveSet& workin
   }
   for (int i = 0; i < nf && footstep_working; ++i) {
     for (int a = 0; a < 2; ++a) {
-      const BoundState b = working.footstep(i, a);
-      if (b == BoundState::free) continue;
+      const BoundState side = working.footstep(i, a);
+      if (side == BoundState::free) continue;
       const double nu_i = sol(nv + row++);
       s.footstep_multiplier(a, i) = nu_i;
       out.min_signed_multiplier =
-          std::min(out.min_signed_multiplier, b == BoundState::lower ? nu_i : -nu_i);
+          std::min(out.min_signed_multiplier, side == BoundState::lower ? nu_i : -nu_i);
     }
   }
   if (m == 0) out.min_signed_multiplier = 0.0;

@@ -272,19 +272,39 @@ TEST(FootstepsJson, SolutionCarriesTheFootsteps) {
 }
 
 TEST(FootstepsJson, RejectedProblemWritesStatusAndMessage) {
+  // A solver that rejects the problem before solving (here: no footstep capacity) leaves
+  // a solution of another size; the file then holds the status and the message.
   const Problem p = footstep_problem(4, 30, 1);
-  InteriorPointSolver ip(30);
-  EXPECT_EQ(ip.solve(p), SolveStatus::invalid_problem);
-  const json doc = json::parse(solution_to_json(p, ip.solution(), ip.info(), "ip"));
+  DenseSolver dense(30, {}, 0);
+  EXPECT_EQ(dense.solve(p), SolveStatus::invalid_problem);
+  ASSERT_NE(dense.solution().footstep_count(), p.footstep_count());
+  const json doc = json::parse(solution_to_json(p, dense.solution(), dense.info(), "dense"));
   EXPECT_EQ(doc["status"], "invalid_problem");
-  EXPECT_NE(doc["message"].get<std::string>().find("footstep"), std::string::npos);
+  EXPECT_NE(doc["message"].get<std::string>().find("footsteps.size = 1"), std::string::npos)
+      << doc.dump();
   EXPECT_FALSE(doc.contains("samples"));
+  EXPECT_FALSE(doc.contains("kkt"));
   // A mismatch with another status is still an error.
   SolveInfo info;
   info.status = SolveStatus::solved;
   Solution wrong;
   wrong.resize(30);  // no footstep columns
   EXPECT_THROW(solution_to_json(p, wrong, info, "as"), std::invalid_argument);
+}
+
+// The interior-point solver takes footstep variables too: its file agrees with the dense one.
+TEST(FootstepsJson, InteriorPointSolutionCarriesTheFootsteps) {
+  const Problem p = footstep_problem(4, 30, 1);
+  InteriorPointSolver ip(30);
+  ASSERT_EQ(ip.solve(p), SolveStatus::solved) << ip.info().message;
+  DenseSolver dense(30);
+  ASSERT_EQ(dense.solve(p), SolveStatus::solved);
+  const json a = json::parse(solution_to_json(p, ip.solution(), ip.info(), "ip"));
+  const json b = json::parse(solution_to_json(p, dense.solution(), dense.info(), "dense"));
+  ASSERT_EQ(a["footsteps"].size(), 1u);
+  for (int c = 0; c < 2; ++c)
+    EXPECT_NEAR(a["footsteps"][0]["shift"][c].get<double>(),
+                b["footsteps"][0]["shift"][c].get<double>(), 1e-6);
 }
 
 }  // namespace

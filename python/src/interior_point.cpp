@@ -61,14 +61,18 @@ void bind_interior_point(py::module_& m) {
 Interior-point solvers of the sparse QP (paper Sec. V-C): primal-dual (default) or the
 paper's log barrier.
 
-InteriorPointSolver(max_samples, settings=InteriorPointSettings()).
+InteriorPointSolver(max_samples, settings=InteriorPointSettings(), max_footsteps=4): memory
+for up to max_samples samples and max_footsteps footstep variables.
 solve(problem) cold-starts; solve(problem, guess) warm-starts from a Solution (row k-1 for
 sample k, e.g. the previous step's, shifted). Both return a SolveStatus and release the
 GIL. active_set is the solver's guess of the active bounds (to hot-start
 ActiveSetSolver); info.iterations counts Newton steps.)doc");
   solver
-      .def(py::init([](int max_samples, const Settings& s) { return new Solver(max_samples, s); }),
-           py::arg("max_samples"), py::arg("settings") = Settings{})
+      .def(py::init([](int max_samples, const Settings& s, int max_footsteps) {
+             return new Solver(max_samples, s, max_footsteps);
+           }),
+           py::arg("max_samples"), py::arg("settings") = Settings{},
+           py::arg("max_footsteps") = 4)
       .def(
           "solve",
           [](Solver& s, Problem problem) {

@@ -239,7 +239,7 @@ def run_cli(cli, *args):
                           timeout=120)
 
 
-@pytest.mark.parametrize("solver", ["as", "dense"])
+@pytest.mark.parametrize("solver", ["as", "dense"] + (["ip"] if zmpc.HAVE_INTERIOR_POINT else []))
 def test_solve_gives_the_dict_the_cli_prints(cli, footsteps_file, solver):
     run = run_cli(cli, footsteps_file, "--solver", solver)
     assert run.returncode == 0, run.stderr
@@ -252,15 +252,9 @@ def test_solve_gives_the_dict_the_cli_prints(cli, footsteps_file, solver):
     p = zmpc.Problem.read(footsteps_file)
     for f, v in zip(got["footsteps"], p.footsteps):
         np.testing.assert_allclose(f["world_shift"], v.world_shift(f["shift"]), atol=1e-15)
+    # Every solver finds the same shifts (the first two at their forward limits).
+    dense = zmpc.solve(footsteps_file, solver="dense")
+    np.testing.assert_allclose([f["shift"] for f in got["footsteps"]],
+                               [f["shift"] for f in dense["footsteps"]], rtol=0, atol=1e-6)
 
 
-@pytest.mark.skipif(not zmpc.HAVE_INTERIOR_POINT, reason="no interior-point solver")
-def test_interior_point_rejects_footsteps_like_the_cli(cli, footsteps_file):
-    run = run_cli(cli, footsteps_file, "--solver", "ip")
-    assert run.returncode == 1
-    assert "invalid_problem" in run.stderr and "footstep" in run.stderr
-    got = zmpc.solve(footsteps_file, solver="ip")
-    expected = json.loads(run.stdout)
-    assert got["status"] == expected["status"] == "invalid_problem"
-    assert got["message"] == expected["message"]
-    assert "samples" not in got

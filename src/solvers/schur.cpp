@@ -184,21 +184,6 @@ using Pair = Eigen::Array2d;
 Pair load_pair(const double* b, int j) { return Pair(b[j], b[j + 3]); }
 void store_pair(double* b, int j, const Pair& v) { b[j] = v(0), b[j + 3] = v(1); }
 
-// The correction K_{i,i-1} S_{i,i-1}^T that eq. (5.6) subtracts from S_ii, upper triangle
-// (00 01 02 11 12 22), from block row i-1's K and -S_{i,i-1} = A_i W_i (eq. 5.5; W_i =
-// diag(p, v, a) per axis, the weights of stage i-1; A_i of stage i) = [p, T v, a13 a;
-// 0, v, T a; 0, 0, a]: only its upper triangle is nonzero. Negated: + K (A_i W_i)^T.
-void pivot_correction(const Pair* k, const SampleDynamics& d, const Pair& p, const Pair& v,
-                      const Pair& a, Pair* out) {
-  const Pair tv = d.T * v, sa = d.a13 * a, ta = d.T * a;
-  out[0] = k[0] * p + k[1] * tv + k[2] * sa;
-  out[1] = k[1] * v + k[2] * ta;
-  out[2] = k[2] * a;
-  out[3] = k[4] * v + k[5] * ta;
-  out[4] = k[5] * a;
-  out[5] = k[8] * a;
-}
-
 bool positive_finite(const Pair& x) {
   return x(0) > 0.0 && x(1) > 0.0 && x(0) < INFINITY && x(1) < INFINITY;
 }
@@ -206,8 +191,11 @@ bool positive_finite(const Pair& x) {
 }  // namespace
 
 // A decoupled block row, both axes at once (eq. 5.5-5.6 in the form S = K M K^T):
-// M_i = S_ii - K_{i,i-1} S_{i,i-1}^T, its LDL^T (no square roots), M_i^-1 and
-// K_{i+1,i} = S_{i+1,i} M_i^-1 with S_{i+1,i} = -A_{i+1} W_{i+1}.
+// M_i = S_ii - Q_i with Q_i = K_{i,i-1} M_{i-1} K_{i,i-1}^T (from row i-1), M_i^-1 by its
+// adjugate, K_{i+1,i} = S_{i+1,i} M_i^-1 with S_{i+1,i} = -A_{i+1} W_{i+1}, and Q_{i+1}.
+// The pivots are near-diagonal after scaling (the x-ZMP, velocity and acceleration entries
+// differ by orders of magnitude, not their correlation), so the adjugate loses nothing to
+// LDL^T and puts one division, not three, on the recursion's critical path.
 ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
   const SchurStage& s = stage(i);
   const SampleDynamics& d = s.dynamics;
@@ -218,42 +206,47 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
   Pair m00 = p + du * (b1 * b1), m01 = du * (b1 * b2), m02 = du * (b1 * T);
   Pair m11 = v + du * (b2 * b2), m12 = du * (b2 * T), m22 = a + du * (T * T);
   if (i > 0) {
-    const RotatedWeights q = rotated(stage(i - 1));
-    const Pair pp(q.zx, q.zy), pv(q.vx, q.vy), pa(q.ax, q.ay);
-    m00 += pp + (T * T) * pv + (a13 * a13) * pa, m01 += T * pv + (a13 * T) * pa;
-    m02 += a13 * pa, m11 += pv + (T * T) * pa, m12 += T * pa, m22 += pa;
-    Pair c[6];
-    pivot_correction(rows_[static_cast<std::size_t>(i - 1)].k, d, pp, pv, pa, c);
-    m00 += c[0], m01 += c[1], m02 += c[2], m11 += c[3], m12 += c[4], m22 += c[5];
+    const DecoupledRow& prev = rows_[static_cast<std::size_t>(i - 1)];
+    const Pair &pp = prev.w[0], &pv = prev.w[1], &pa = prev.w[2];
+    const Pair* q = prev.q_next;
+    m00 += pp + (T * T) * pv + (a13 * a13) * pa - q[0];
+    m01 += T * pv + (a13 * T) * pa - q[1], m02 += a13 * pa - q[2];
+    m11 += pv + (T * T) * pa - q[3], m12 += T * pa - q[4], m22 += pa - q[5];
   }
-  // M_i = U D U^T, U unit lower: 3 divisions on the recursion's critical path.
-  const Pair r0 = m00.inverse(), l10 = m01 * r0, l20 = m02 * r0;
-  const Pair d1 = m11 - l10 * m01, t = m12 - l20 * m01;
-  const Pair r1 = d1.inverse(), l21 = t * r1;
-  const Pair d2 = m22 - l20 * m02 - l21 * t;
-  if (!positive_finite(m00) || !positive_finite(d1) || !positive_finite(d2)) return false;
-  const Pair r2 = d2.inverse();
+  // The adjugate, and Sylvester's criterion: M_i > 0 iff its leading minors are.
+  const Pair j00 = m11 * m22 - m12 * m12, j01 = m02 * m12 - m01 * m22;
+  const Pair j02 = m01 * m12 - m02 * m11, j11 = m00 * m22 - m02 * m02;
+  const Pair j12 = m01 * m02 - m00 * m12, j22 = m00 * m11 - m01 * m01;
+  const Pair det = m00 * j00 + m01 * j01 + m02 * j02;
+  if (!positive_finite(m00) || !positive_finite(j22) || !positive_finite(det)) return false;
+  const Pair r = det.inverse();
   DecoupledRow& row = rows_[static_cast<std::size_t>(i)];
+  row.w[0] = p, row.w[1] = v, row.w[2] = a;
   row.m[0] = m00, row.m[1] = m01, row.m[2] = m02, row.m[3] = m11, row.m[4] = m12, row.m[5] = m22;
-  // M^-1 = U^-T D^-1 U^-1, U^-1 = [1 0 0; n10 1 0; n20 n21 1].
-  const Pair n10 = -l10, n21 = -l21, n20 = l10 * l21 - l20;
   Pair* mi = row.m_inv;
-  mi[5] = r2, mi[4] = n21 * r2, mi[2] = n20 * r2;
-  mi[3] = r1 + n21 * mi[4];
-  mi[1] = n10 * r1 + n20 * mi[4];
-  mi[0] = r0 + n10 * (n10 * r1) + n20 * mi[2];
+  mi[0] = j00 * r, mi[1] = j01 * r, mi[2] = j02 * r;
+  mi[3] = j11 * r, mi[4] = j12 * r, mi[5] = j22 * r;
   if (i + 1 < n_) {
-    // K = S_{i+1,i} M^-1 = -[p, T' v, a13' a; 0, v, T' a; 0, 0, a] M^-1.
+    // A_{i+1} W_{i+1} adj(M_i) = [p, T' v, a13' a; 0, v, T' a; 0, 0, a] adj(M_i) =: X;
+    // K = -X / det and Q_{i+1} = X (A_{i+1} W_{i+1})^T / det.
     const SampleDynamics& dn = stage(i + 1).dynamics;
-    const Pair tv = -dn.T * v, sa = -dn.a13 * a, ta = -dn.T * a, np = -p, nv = -v, na = -a;
-    const Pair c0[3] = {mi[0], mi[1], mi[2]}, c1[3] = {mi[1], mi[3], mi[4]};
-    const Pair c2[3] = {mi[2], mi[4], mi[5]};
-    Pair* k = row.k;
+    const Pair tv = dn.T * v, sa = dn.a13 * a, ta = dn.T * a;
+    const Pair c0[3] = {j00, j01, j02}, c1[3] = {j01, j11, j12}, c2[3] = {j02, j12, j22};
+    Pair x[9];
     for (int j = 0; j < 3; ++j) {
-      k[j] = np * c0[j] + tv * c1[j] + sa * c2[j];
-      k[3 + j] = nv * c1[j] + ta * c2[j];
-      k[6 + j] = na * c2[j];
+      x[j] = p * c0[j] + tv * c1[j] + sa * c2[j];
+      x[3 + j] = v * c1[j] + ta * c2[j];
+      x[6 + j] = a * c2[j];
     }
+    const Pair nr = -r;
+    for (int j = 0; j < 9; ++j) row.k[j] = x[j] * nr;
+    Pair* q = row.q_next;
+    q[0] = (x[0] * p + x[1] * tv + x[2] * sa) * r;
+    q[1] = (x[1] * v + x[2] * ta) * r;
+    q[2] = x[2] * a * r;
+    q[3] = (x[4] * v + x[5] * ta) * r;
+    q[4] = x[5] * a * r;
+    q[5] = x[8] * a * r;
   }
   return true;
 }
@@ -265,16 +258,12 @@ bool BlockTridiagonalSchur::factor_coupled(int i) {
   if (i > 0) {
     if (coupled_[static_cast<std::size_t>(i - 1)]) {
       subtract_outer<6>(m, l_sub_[static_cast<std::size_t>(i - 1)], 0);
-    } else {
-      const RotatedWeights q = rotated(stage(i - 1));
-      const Pair pp(q.zx, q.zy), pv(q.vx, q.vy), pa(q.ax, q.ay);
-      Pair c[6];
-      pivot_correction(rows_[static_cast<std::size_t>(i - 1)].k, stage(i).dynamics, pp, pv, pa,
-                       c);
+    } else {  // Q_i of the last decoupled row (block diagonal)
+      const Pair* q = rows_[static_cast<std::size_t>(i - 1)].q_next;
       for (int ax = 0; ax < 2; ++ax) {
         const int o = 3 * ax;
-        m(o, o) += c[0](ax), m(o, o + 1) += c[1](ax), m(o, o + 2) += c[2](ax);
-        m(o + 1, o + 1) += c[3](ax), m(o + 1, o + 2) += c[4](ax), m(o + 2, o + 2) += c[5](ax);
+        m(o, o) -= q[0](ax), m(o, o + 1) -= q[1](ax), m(o, o + 2) -= q[2](ax);
+        m(o + 1, o + 1) -= q[3](ax), m(o + 1, o + 2) -= q[4](ax), m(o + 2, o + 2) -= q[5](ax);
       }
     }
   }

@@ -144,6 +144,11 @@ void PreviewBuilder::add_footstep_variables(const WalkPlan& plan, Tick now, Prob
     f.theta = plan.footsteps()[static_cast<std::size_t>(first + v)].theta;
     f.shift_min = adaptation_.shift_min;
     f.shift_max = adaptation_.shift_max;
+    if (adaptation_.mirror_right &&
+        plan.footsteps()[static_cast<std::size_t>(first + v)].side == Side::right) {
+      f.shift_min.y() = -adaptation_.shift_max.y();
+      f.shift_max.y() = -adaptation_.shift_min.y();
+    }
   }
   auto variable = [&](int footstep) {
     return footstep >= first && footstep <= last ? footstep - first : -1;

@@ -234,6 +234,7 @@ std::string summary_json(const Scenario& sc, const WalkSummary& s) {
     j["adaptation"]["weight"] = a.weight;
     j["adaptation"]["shift_min"] = vec(a.shift_min);
     j["adaptation"]["shift_max"] = vec(a.shift_max);
+    j["adaptation"]["mirror_right"] = a.mirror_right;
     j["adaptation"]["footsteps"] =
         a.max_footsteps > 0 ? json(a.max_footsteps) : json("all");
     j["adaptation"]["freeze_before_landing_s"] = to_seconds(a.freeze_before);

@@ -395,7 +395,8 @@ void parse_adaptation(const Field& f, Tick dt, FootstepAdaptation& a) {
     if (a.weight > 1e12) v->fail("must be at most 1e+12");
   }
   if (auto v = m.get("shift")) {
-    Map sm(*v, {"x", "y"});
+    Map sm(*v, {"x", "y", "mirror_right"});
+    if (auto mr = sm.get("mirror_right")) a.mirror_right = mr->boolean();
     const char* axes[2] = {"x", "y"};
     for (int k = 0; k < 2; ++k) {
       const Field r = sm.require(axes[k]);

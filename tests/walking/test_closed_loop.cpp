@@ -166,9 +166,14 @@ void check_outputs(const Walk& w) {
     const Vector2 delta(std::cos(th) * s.x() - std::sin(th) * s.y(),
                         std::sin(th) * s.x() + std::cos(th) * s.y());
     EXPECT_LE((moved - (carried + delta)).lpNorm<Eigen::Infinity>(), 1e-12);
+    Vector2 lo = ad.shift_min, hi = ad.shift_max;
+    if (ad.mirror_right && fs_.text(i, "side") == "right") {
+      lo.y() = -ad.shift_max.y();
+      hi.y() = -ad.shift_min.y();
+    }
     for (int a = 0; a < 2; ++a) {
-      EXPECT_GE(s(a), ad.shift_min(a) - 1e-9) << "axis " << a;
-      EXPECT_LE(s(a), ad.shift_max(a) + 1e-9) << "axis " << a;
+      EXPECT_GE(s(a), lo(a) - 1e-9) << "axis " << a;
+      EXPECT_LE(s(a), hi(a) + 1e-9) << "axis " << a;
     }
     const bool frozen = t_last + 1e-9 >= fs_.num(i, "t_start") - to_seconds(ad.freeze_before);
     if (frozen && ad.carry) carried += delta;

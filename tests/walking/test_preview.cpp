@@ -277,6 +277,26 @@ TEST(PreviewBuilder, FootstepsFreezeBeforeLandingAndAreCounted) {
     EXPECT_LE(p.footstep_count(), 1);
     EXPECT_TRUE(check_problem(p).ok);
   }
+  // Mirrored lateral limits: a right foot's y range is the left one's reflected.
+  FootstepAdaptation mirrored;
+  mirrored.enabled = true;
+  mirrored.shift_min = Vector2(-0.1, -0.05);
+  mirrored.shift_max = Vector2(0.1, 0.2);
+  mirrored.mirror_right = true;
+  PreviewBuilder mb({75, 20000, Sampling::uniform, FirstSample::regular}, 20000, mirrored);
+  int lefts = 0, rights = 0;
+  for (Tick now = 0; now < plan.end(); now += 100000) {
+    mb.build(plan, HeightProfile(0.8), now, CoMState{}, p);
+    ASSERT_TRUE(check_problem(p).ok) << check_problem(p).message;
+    for (int v = 0; v < p.footstep_count(); ++v) {
+      const bool right = plan.footsteps()[mb.first_variable() + v].side == Side::right;
+      (right ? rights : lefts)++;
+      EXPECT_EQ(p.footsteps[v].shift_min, right ? Vector2(-0.1, -0.2) : Vector2(-0.1, -0.05));
+      EXPECT_EQ(p.footsteps[v].shift_max, right ? Vector2(0.1, 0.05) : Vector2(0.1, 0.2));
+    }
+  }
+  EXPECT_GT(lefts, 0);
+  EXPECT_GT(rights, 0);
   // Without adaptation: none, and no shares.
   PreviewBuilder none({75, 20000, Sampling::uniform, FirstSample::regular}, 20000);
   none.build(plan, HeightProfile(0.8), land - 300000, CoMState{}, p);

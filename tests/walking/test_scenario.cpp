@@ -256,6 +256,12 @@ TEST(Scenario, AdaptationIsOffByDefaultAndParsedStrictly) {
   EXPECT_EQ(a.max_footsteps, 2);
   EXPECT_EQ(a.freeze_before, 100000);
   EXPECT_FALSE(a.carry);
+  EXPECT_FALSE(a.mirror_right);
+  EXPECT_TRUE(parse_scenario(std::string(kBase) +
+                                 "adaptation: {shift: {x: [-0.1, 0.1], y: [-0.05, 0.15], "
+                                 "mirror_right: true}}\n",
+                             "w")
+                  .adaptation.mirror_right);
   // Defaults: the section alone switches it on, all footsteps, freeze at landing, carry.
   const Scenario d = parse_scenario(std::string(kBase) + "adaptation: {weight: 1000}\n", "w");
   EXPECT_TRUE(d.adaptation.enabled);
@@ -296,6 +302,9 @@ TEST(Scenario, AdaptationIsOffByDefaultAndParsedStrictly) {
                       "control_period"),
             std::string::npos);
   EXPECT_NE(error("  freeze_before_landing: -0.02\n").find("must be >= 0"), std::string::npos);
+  EXPECT_NE(error("  shift: {x: [-0.1, 0.1], y: [-0.1, 0.1], mirror_right: 1}\n")
+                .find("adaptation.shift.mirror_right = 1: must be true or false"),
+            std::string::npos);
   EXPECT_NE(error("  carry: 2\n").find("adaptation.carry = 2: must be true or false"),
             std::string::npos);
   // Valid but doubtful: freezing before the swing starts.

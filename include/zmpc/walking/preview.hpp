@@ -52,6 +52,9 @@ struct FootstepAdaptation {
   /// position (each range contains 0).
   Vector2 shift_min = Vector2(-0.1, -0.1);
   Vector2 shift_max = Vector2(0.1, 0.1);
+  /// The y limits are those of a left foot (positive: outwards) and a right foot's are
+  /// mirrored: [-shift_max.y, -shift_min.y].
+  bool mirror_right = false;
   int max_footsteps = 0;   ///< the next this many unfrozen footsteps at most; 0: all
   Tick freeze_before = 0;  ///< a footstep freezes this long before it lands [ticks]
   bool carry = true;       ///< a landed footstep moves the rest of the plan with it

@@ -353,7 +353,8 @@ TEST(Scenario, RandomEditsParseOrFailCleanly) {
   const std::string base = std::string(kBase) +
                            "height:\n  knots: [{t: 0, z: 0.8}, {t: 2, z: 0.7}]\n"
                            "disturbances:\n  - {t: 1.5, impulse: [0, 8]}\n"
-                           "adaptation:\n  weight: 500\n  shift: {x: [-0.1, 0.15], y: [-0.05, 0.1]}\n"
+                           "adaptation:\n  weight: 500\n"
+                           "  shift: {x: [-0.1, 0.15], y: [-0.05, 0.1]}\n"
                            "  footsteps: 2\n  freeze_before_landing: 0.1\n";
   const char alphabet[] = "0123456789.-e:,[]{}# \nabcxyz";
   int parsed = 0, rejected = 0;

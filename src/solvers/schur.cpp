@@ -60,14 +60,13 @@ bool cholesky(Matrix6& m, int o) {
   return true;
 }
 
-// x := X L^-T for the sub-block rows and columns at o (solve X L^T = B row by row).
-template <int S>
-void solve_right_transposed(const Matrix6& l, Matrix6& x, int o) {
-  for (int r = 0; r < S; ++r) {
-    for (int j = 0; j < S; ++j) {
-      double v = x(o + r, o + j);
-      for (int k = 0; k < j; ++k) v -= x(o + r, o + k) * l(o + j, o + k);
-      x(o + r, o + j) = v / l(o + j, o + j);
+// x := X L^-T, 6x6 (solve X L^T = B row by row), with the reciprocals of diag(L) given.
+void solve_right_transposed(const Matrix6& l, const Vector6& inv, Matrix6& x) {
+  for (int r = 0; r < 6; ++r) {
+    for (int j = 0; j < 6; ++j) {
+      double v = x(r, j);
+      for (int k = 0; k < j; ++k) v -= x(r, k) * l(j, k);
+      x(r, j) = v * inv(j);
     }
   }
 }
@@ -268,11 +267,12 @@ bool BlockTridiagonalSchur::factor_coupled(int i) {
     }
   }
   if (!cholesky<6>(m, 0)) return false;
+  const Vector6 inv = m.diagonal().cwiseInverse();
   l_diag_[static_cast<std::size_t>(i)] = m;
-  l_inv_diag_[static_cast<std::size_t>(i)] = m.diagonal().cwiseInverse();
+  l_inv_diag_[static_cast<std::size_t>(i)] = inv;
   if (i + 1 < n_) {  // L_{i+1,i} = S_{i+1,i} L_ii^-T
     Matrix6 x = subdiagonal_block(i);
-    solve_right_transposed<6>(m, x, 0);
+    solve_right_transposed(m, inv, x);
     l_sub_[static_cast<std::size_t>(i)] = x;
   }
   return true;

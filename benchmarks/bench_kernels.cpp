@@ -3,7 +3,8 @@
 // stage's weights change (the update / downdate of the active-set method, eq. 5.7 of
 // docs/formulation.md), the solve with it, and one EQP through the active-set solver.
 // One Newton step of the interior point likewise.
-// "coupled" = rotated support rectangles (the 6x6 path); else the x/y-decoupled 3x3 path.
+// "coupled" = rotated support rectangles and one bound fixed near the start (the 6x6 path);
+// else the x/y-decoupled 3x3 path (both axes at once).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -17,8 +18,7 @@ namespace zmpc::bench {
 namespace {
 
 /// The first QP of the paper's walk at N samples (T = 1.5 s / N); when coupled, the support
-/// rectangles turn by 0.5 rad over the preview (only a change of angle between consecutive
-/// samples couples the axes).
+/// rectangles turn by 0.5 rad over the preview.
 Problem problem(int n, bool coupled) {
   WalkSetup s = paper_walk(1);
   s.samples = n;
@@ -29,7 +29,10 @@ Problem problem(int n, bool coupled) {
 }
 
 /// The Schur complement of the problem with every bound free (as ActiveSetSolver loads it).
-void load(BlockTridiagonalSchur& schur, const Problem& p) {
+/// With both ZMP components free, W = D whatever the angle (eq. 5.4): x and y stay decoupled.
+/// `coupled` fixes the x bound of sample 2 (stage 1): the rotation then couples x and y from
+/// block row 1 on, so nearly all rows take the 6x6 path.
+void load(BlockTridiagonalSchur& schur, const Problem& p, bool coupled) {
   const int n = p.size();
   const Weights& w = p.weights;
   schur.reserve(n);
@@ -43,11 +46,13 @@ void load(BlockTridiagonalSchur& schur, const Problem& p) {
         1.0 / w.velocity, 1.0 / w.acceleration;
     st.d_jerk.setConstant(1.0 / w.jerk);
   }
+  if (coupled && n > 1) schur.stage(1).d_state(0) = 0.0;
 }
 
 void BM_SchurFactorFull(benchmark::State& state) {
   BlockTridiagonalSchur schur;
-  load(schur, problem(static_cast<int>(state.range(0)), state.range(1) != 0));
+  const bool coupled = state.range(1) != 0;
+  load(schur, problem(static_cast<int>(state.range(0)), coupled), coupled);
   for (auto _ : state) {
     if (!schur.factor(0)) state.SkipWithError("not positive definite");
     benchmark::ClobberMemory();
@@ -59,8 +64,9 @@ void BM_SchurFactorFull(benchmark::State& state) {
 // weights and refactors from it (the update and downdate alternate).
 void BM_SchurFactorFromMiddle(benchmark::State& state) {
   BlockTridiagonalSchur schur;
-  const Problem p = problem(static_cast<int>(state.range(0)), state.range(1) != 0);
-  load(schur, p);
+  const bool coupled = state.range(1) != 0;
+  const Problem p = problem(static_cast<int>(state.range(0)), coupled);
+  load(schur, p, coupled);
   schur.factor(0);
   const int mid = schur.size() / 2;
   bool fixed = false;
@@ -74,7 +80,8 @@ void BM_SchurFactorFromMiddle(benchmark::State& state) {
 
 void BM_SchurSolve(benchmark::State& state) {
   BlockTridiagonalSchur schur;
-  load(schur, problem(static_cast<int>(state.range(0)), state.range(1) != 0));
+  const bool coupled = state.range(1) != 0;
+  load(schur, problem(static_cast<int>(state.range(0)), coupled), coupled);
   schur.factor(0);
   Matrix6X b = Matrix6X::Ones(6, schur.size());
   Matrix6X x = b;

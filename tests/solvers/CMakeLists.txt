@@ -3,6 +3,7 @@ zmpc_add_test(test_active_set test_active_set.cpp)
 zmpc_add_test(test_interior_point test_interior_point.cpp)
 # A separate executable: it replaces the global operator new to count allocations.
 zmpc_add_test(test_no_allocation test_no_allocation.cpp)
+target_link_libraries(test_no_allocation PRIVATE zmpc_counting_new)
 zmpc_add_test(test_dense test_dense.cpp)
 zmpc_add_test(test_active_set_footsteps test_active_set_footsteps.cpp)
 zmpc_add_test(test_dense_footsteps test_dense_footsteps.cpp)

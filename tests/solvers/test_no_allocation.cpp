@@ -1,49 +1,28 @@
-// solve() allocates nothing: the global operator new is replaced by a counting one, and
-// the count is compared before and after solves (cold and hot) on a warmed-up solver.
-#include <atomic>
-#include <cstdlib>
+// solve() allocates nothing: the global operator new is replaced by a counting one
+// (tests/support/counting_new.cpp), and the count is compared before and after solves (cold
+// and hot) on a warmed-up solver.
 #include <new>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "counting_new.hpp"
 #include "random_problem.hpp"
 #include "zmpc/solvers/active_set.hpp"
+#include "zmpc/solvers/dense.hpp"
 #include "zmpc/solvers/interior_point.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace zmpc {
 namespace {
 
 TEST(NoAllocation, CounterSeesAllocations) {  // the instrument itself works
-  const long before = g_allocations.load();
-  auto* v = new std::vector<double>(100);
-  delete v;
-  EXPECT_GE(g_allocations.load() - before, 2);
+  // Direct calls of every form (a new-expression's pair may be elided by the optimiser).
+  const long before = test::allocation_count();
+  ::operator delete(::operator new(8));
+  ::operator delete[](::operator new[](8));
+  ::operator delete(::operator new(64, std::align_val_t{64}), std::align_val_t{64});
+  ::operator delete(::operator new(8, std::nothrow), std::nothrow);
+  EXPECT_EQ(test::allocation_count() - before, 4);
 }
 
 TEST(NoAllocation, ActiveSetSolveColdAndHot) {
@@ -61,11 +40,11 @@ TEST(NoAllocation, ActiveSetSolveColdAndHot) {
   guess = solver.active_set();
   guess.shift(1, o.samples);
 
-  const long before = g_allocations.load();
+  const long before = test::allocation_count();
   EXPECT_EQ(solver.solve(p2), SolveStatus::solved);
   EXPECT_EQ(solver.solve(p1, guess, &previous), SolveStatus::solved);
   EXPECT_GT(solver.info().iterations, 0);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test::allocation_count() - before, 0);
 }
 
 TEST(NoAllocation, InteriorPointSolveColdAndWarm) {
@@ -80,12 +59,28 @@ TEST(NoAllocation, InteriorPointSolveColdAndWarm) {
     ASSERT_EQ(solver.solve(p1), SolveStatus::solved);  // warm-up: sizes the solution to N
     const Solution previous = solver.solution();
 
-    const long before = g_allocations.load();
+    const long before = test::allocation_count();
     EXPECT_EQ(solver.solve(p2), SolveStatus::solved);
     EXPECT_EQ(solver.solve(p1, previous), SolveStatus::solved);
     EXPECT_GT(solver.info().iterations, 0);
-    EXPECT_EQ(g_allocations.load() - before, 0);
+    EXPECT_EQ(test::allocation_count() - before, 0);
   }
+}
+
+TEST(NoAllocation, DenseSolve) {
+  test::RandomProblemOptions o;
+  o.samples = 75;
+  o.outside = 0.3;
+  o.push = 0.3;
+  const Problem p1 = test::random_problem(11, o), p2 = test::random_problem(12, o);
+  DenseSolver solver(100);  // capacity above N
+  ASSERT_EQ(solver.solve(p1), SolveStatus::solved);  // warm-up: sizes the solution to N
+
+  const long before = test::allocation_count();
+  EXPECT_EQ(solver.solve(p2), SolveStatus::solved);
+  EXPECT_GT(solver.info().active_set_size, 0);
+  EXPECT_EQ(solver.solve(p1), SolveStatus::solved);
+  EXPECT_EQ(test::allocation_count() - before, 0);
 }
 
 }  // namespace

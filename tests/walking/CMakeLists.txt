@@ -17,5 +17,6 @@ if(TARGET zmpc_cli)
                              ZMPC_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_walk.py")
 endif()
 zmpc_add_test(test_walking_no_allocation test_no_allocation.cpp)
+target_link_libraries(test_walking_no_allocation PRIVATE zmpc_counting_new)
 target_compile_definitions(test_walking_no_allocation PRIVATE
                            ZMPC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -7,7 +7,7 @@ function(zmpc_add_test name)
 endfunction()
 
 add_subdirectory(support)
-foreach(area model solvers io walking cli bench)
+foreach(area model solvers io walking cli bench robustness)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

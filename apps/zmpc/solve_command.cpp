@@ -1,5 +1,6 @@
 // `zmpc solve`: one problem (JSON) in, its solution (JSON) out. docs/io.md.
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -39,7 +40,8 @@ void run_active_set(const Problem& problem, const SolveOptions& options, SolverR
   ActiveSetSettings settings;  // defaults, cold start
   if (options.mode == "approximate") settings.mode = ActiveSetSettings::Mode::approximate;
   if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
-  ActiveSetSolver solver(problem.size(), settings);
+  ActiveSetSolver solver(problem.size(), settings,
+                         std::min(problem.footstep_count(), kMaxActiveSetFootsteps));
   solver.solve(problem);
   run.solution = solver.solution();
   run.info = solver.info();
@@ -58,7 +60,8 @@ void run_interior_point(const Problem& problem, const SolveOptions& options, Sol
   InteriorPointSettings settings;  // defaults (primal-dual, tight), cold start
   if (options.mode == "barrier") settings.method = InteriorPointSettings::Method::barrier;
   if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
-  InteriorPointSolver solver(problem.size(), settings);
+  InteriorPointSolver solver(problem.size(), settings,
+                             std::min(problem.footstep_count(), kMaxActiveSetFootsteps));
   solver.solve(problem);
   run.solution = solver.solution();
   run.info = solver.info();

@@ -2,6 +2,7 @@
 // (include/zmpc/io/problem_json.hpp, docs/io.md), and the entry point that mirrors the CLI,
 // which solves exactly as apps/zmpc/solve_command.cpp does (docs/python.md).
 
+#include <algorithm>
 #include <string>
 
 #include "solvers.hpp"
@@ -74,7 +75,8 @@ void run_active_set(const Problem& problem, const SolveOptions& options, SolverR
   ActiveSetSettings settings;  // defaults, cold start, as `zmpc solve`
   if (options.mode == "approximate") settings.mode = ActiveSetSettings::Mode::approximate;
   if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
-  ActiveSetSolver solver(problem.size(), settings);
+  ActiveSetSolver solver(problem.size(), settings,
+                         std::min(problem.footstep_count(), kMaxActiveSetFootsteps));
   solver.solve(problem);
   take(solver, run);
 }
@@ -90,7 +92,8 @@ void run_interior_point(const Problem& problem, const SolveOptions& options, Sol
   InteriorPointSettings settings;  // defaults (primal-dual, tight), cold start
   if (options.mode == "barrier") settings.method = InteriorPointSettings::Method::barrier;
   if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
-  InteriorPointSolver solver(problem.size(), settings);
+  InteriorPointSolver solver(problem.size(), settings,
+                             std::min(problem.footstep_count(), kMaxActiveSetFootsteps));
   solver.solve(problem);
   take(solver, run);
 }

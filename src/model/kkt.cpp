@@ -169,6 +169,9 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
 }
 
 double objective(const Problem& p, const Solution& s) {
+  if (s.size() != p.size() || s.jerk.cols() != p.size() ||
+      s.footstep_count() != p.footstep_count())
+    return std::nan("");  // the solution does not belong to this problem
   const Weights& w = p.weights;
   double f = 0.0;
   for (int k = 1; k <= p.size(); ++k) {
@@ -180,7 +183,7 @@ double objective(const Problem& p, const Solution& s) {
     f += 0.5 * w.velocity * s.velocity(k).squaredNorm();
     f += 0.5 * w.acceleration * s.acceleration(k).squaredNorm();
   }
-  for (int i = 0; i < p.footstep_count() && i < s.footstep_count(); ++i)
+  for (int i = 0; i < p.footstep_count(); ++i)
     f += 0.5 * p.footsteps[static_cast<std::size_t>(i)].weight *
          s.footstep_shift.col(i).squaredNorm();
   return f;

@@ -87,6 +87,10 @@ zmpc_cli_test(straight_walk_dense 0 "" solve --solver dense ${problems}/straight
 zmpc_cli_test(straight_walk_ip 0 "" solve --solver ip ${problems}/straight_walk.json)
 zmpc_cli_test(turning_walk_ip_barrier 0 "" solve --solver ip --mode barrier
               ${problems}/turning_walk.json)
+# Footstep variables (Sec. IV-C): every solver takes them.
+zmpc_cli_test(footsteps 0 "" solve ${problems}/footsteps.json)
+zmpc_cli_test(footsteps_dense 0 "" solve --solver dense ${problems}/footsteps.json)
+zmpc_cli_test(footsteps_ip 0 "" solve --solver ip ${problems}/footsteps.json)
 add_test(NAME cli.version COMMAND ${check} --exit 0 --stdout "^zmpc ${PROJECT_VERSION}$"
          -- ${zmpc} --version)
 add_test(NAME cli.stdin COMMAND ${check} --exit 0 --stdin ${data}/good.json
@@ -102,7 +106,9 @@ foreach(case good:${data}/good.json com_form:${data}/com_form.json
         straight_walk_approximate:${problems}/straight_walk.json
         straight_walk_dense:${problems}/straight_walk.json
         straight_walk_ip:${problems}/straight_walk.json
-        turning_walk_ip_barrier:${problems}/turning_walk.json)
+        turning_walk_ip_barrier:${problems}/turning_walk.json
+        footsteps:${problems}/footsteps.json footsteps_dense:${problems}/footsteps.json
+        footsteps_ip:${problems}/footsteps.json)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 name)
   list(GET parts 1 problem)

@@ -1,10 +1,12 @@
 // Checks a solution file written by `zmpc solve` against its problem file, from the written
 // numbers alone (tests/cli/CMakeLists.txt):
 //   check_solution PROBLEM.json SOLUTION.json [--approximate]
-// - the document has every field of docs/io.md, status "solved", N samples;
+// - the document has every field of docs/io.md, status "solved", N samples (and one
+//   "footsteps" entry per footstep variable, its shift within its limits);
 // - the written trajectory obeys the dynamics from the initial state (eq. 1.3), keeps the ZMP
-//   in its rectangles, and com = zmp + h * acceleration (eq. 1.2);
-// - "objective" is f of eq. (2.1) evaluated on the written trajectory;
+//   in its rectangles (moved by the written shifts, eq. 7.1), and com = zmp + h * acceleration
+//   (eq. 1.2);
+// - "objective" is f of eq. (2.1) (with 7.1) evaluated on the written trajectory;
 // - the KKT figures are small (not with --approximate, the paper's mode that stops early).
 // Exit code 0 when all holds, 1 with one line per failure otherwise.
 
@@ -73,6 +75,25 @@ int main(int argc, char** argv) {
     const nlohmann::json& samples = doc.at("samples");
     check(samples.is_array() && static_cast<int>(samples.size()) == n,
           "samples has N = " + std::to_string(n) + " entries");
+    const int m = p.footstep_count();
+    Eigen::Matrix2Xd shifts = Eigen::Matrix2Xd::Zero(2, m);
+    if (m > 0) {
+      const nlohmann::json& fs = doc.at("footsteps");
+      check(fs.is_array() && static_cast<int>(fs.size()) == m,
+            "footsteps has " + std::to_string(m) + " entries");
+      for (int i = 0; i < m && failures == 0; ++i) {
+        const zmpc::FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
+        shifts.col(i) = vec(fs.at(static_cast<std::size_t>(i)).at("shift"));
+        const zmpc::Vector2 world = vec(fs.at(static_cast<std::size_t>(i)).at("world_shift"));
+        check((world - f.world_shift(shifts.col(i))).lpNorm<Eigen::Infinity>() < 1e-12,
+              "world_shift = R(theta) shift");
+        for (int a = 0; a < 2; ++a)
+          check(shifts(a, i) >= f.shift_min(a) - 1e-12 && shifts(a, i) <= f.shift_max(a) + 1e-12,
+                "footsteps[" + std::to_string(i) + "].shift within its limits");
+      }
+    } else {
+      check(!doc.contains("footsteps"), "no footsteps entry without footstep variables");
+    }
     if (failures == 0) {
       const zmpc::Weights& w = p.weights;
       zmpc::Vector6 x = p.initial.stacked();
@@ -88,13 +109,16 @@ int main(int argc, char** argv) {
         worst_dynamics = std::max(worst_dynamics, (predicted - x).lpNorm<Eigen::Infinity>() /
                                                       std::max(1.0, x.lpNorm<Eigen::Infinity>()));
         const zmpc::PreviewSample& q = p.preview[static_cast<std::size_t>(k)];
-        const zmpc::Vector2 local = Eigen::Rotation2Dd(q.theta).inverse() * z;
+        const zmpc::Vector2 shift = m > 0 ? p.support_shift(k + 1, shifts) : zmpc::Vector2::Zero();
+        const zmpc::Vector2 local = Eigen::Rotation2Dd(q.theta).inverse() * (z - shift);
         for (int i = 0; i < 2; ++i)
           worst_bound = std::max({worst_bound, q.zmp_min(i) - local(i), local(i) - q.zmp_max(i)});
         worst_com = std::max(worst_com, (c - (z + q.h * a)).lpNorm<Eigen::Infinity>());
-        f += 0.5 * w.jerk * u.squaredNorm() + 0.5 * w.zmp * (z - q.zmp_ref).squaredNorm() +
+        f += 0.5 * w.jerk * u.squaredNorm() + 0.5 * w.zmp * (z - q.zmp_ref - shift).squaredNorm() +
              0.5 * w.velocity * v.squaredNorm() + 0.5 * w.acceleration * a.squaredNorm();
       }
+      for (int i = 0; i < m; ++i)
+        f += 0.5 * p.footsteps[static_cast<std::size_t>(i)].weight * shifts.col(i).squaredNorm();
       std::printf("dynamics %.3g, bounds %.3g, com %.3g, objective %.17g (written %.17g)\n",
                   worst_dynamics, worst_bound, worst_com, f, doc.at("objective").get<double>());
       check(worst_dynamics < 1e-9, "the trajectory obeys the dynamics");

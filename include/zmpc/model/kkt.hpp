@@ -28,7 +28,8 @@ KktResiduals compute_kkt_residuals(const Problem& problem, const Solution& solut
 /// problem it actually solved).
 KktResiduals compute_kkt_residuals(const Problem& problem, const Solution& solution,
                                    const Weights& weights);
-/// The objective f of eq. (2.1), constant term included.
+/// The objective f of eq. (2.1) (with (7.1) for footstep variables), constant term included;
+/// NaN when the solution's sizes do not match the problem.
 double objective(const Problem& problem, const Solution& solution);
 
 }  // namespace zmpc

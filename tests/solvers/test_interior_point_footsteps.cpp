@@ -143,8 +143,8 @@ TEST_P(BothMethods, ZeroWidthOneSidedAndUnboundedShiftRanges) {
 
 INSTANTIATE_TEST_SUITE_P(InteriorPointFootsteps, BothMethods,
                          ::testing::Values(Method::primal_dual, Method::barrier),
-                         [](const auto& info) {
-                           return info.param == Method::barrier ? "barrier" : "primal_dual";
+                         [](const ::testing::TestParamInfo<Method>& param) {
+                           return param.param == Method::barrier ? "barrier" : "primal_dual";
                          });
 
 // Without footstep variables the new code paths change nothing; with shift ranges of zero

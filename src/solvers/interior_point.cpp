@@ -143,6 +143,7 @@ struct InteriorPointSolver::Workspace {
   Matrix6X best_cbar, best_lambda;
   Eigen::Matrix2Xd best_u, best_zl, best_zu, best_sl, best_su;
   double best_merit = INFINITY;
+  bool best_feasible = false;
   double kappa = 0.0;  // barrier parameter, or the average complementarity mu
 
   // Footstep variables (eq. IP.21; docs/formulation.md Sec. 7). Sample k's bounds and
@@ -988,9 +989,15 @@ void InteriorPointSolver::Workspace::directional(double& slope, double& curvatur
     }
 }
 
+// The best iterate: a feasible one (dynamics and bounds within kkt_tolerance, as
+// iteration_limit promises, common.hpp) before any infeasible one, then the smallest residual.
 void InteriorPointSolver::Workspace::keep_best(const Residuals& r) {
+  const bool feasible =
+      r.dynamics <= settings.kkt_tolerance && r.bounds <= settings.kkt_tolerance;
+  if (best_feasible && !feasible) return;
   const double merit = r.worst();
-  if (!(merit < best_merit)) return;
+  if (best_feasible == feasible && !(merit < best_merit)) return;
+  best_feasible = feasible;
   best_merit = merit;
   best_cbar.leftCols(n) = cbar.leftCols(n);
   best_lambda.leftCols(n) = lambda.leftCols(n);
@@ -1382,6 +1389,7 @@ SolveStatus InteriorPointSolver::solve_impl(const Problem& problem, const Soluti
   w.start(guess);
   w.start_multipliers(guess);
   w.best_merit = INFINITY;
+  w.best_feasible = false;
   w.info.status = s.method == InteriorPointSettings::Method::barrier
                       ? w.run_barrier(guess != nullptr)
                       : w.run_primal_dual();

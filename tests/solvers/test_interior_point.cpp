@@ -476,6 +476,41 @@ TEST(InteriorPoint, BadInputIsAStatusWithAMessage) {
   rejects([](auto& s) { s.regularization = 0.0; }, "regularization");
 }
 
+// Tiny ZMP and velocity weights (1e-6) with w_acceleration = 0: the interior point may stop
+// at iteration_limit, and then the point it returns must still meet the dynamics and the
+// bounds (common.hpp): a feasible iterate is preferred to any infeasible one (before, the
+// smallest residual was kept, here one 6e-3 off the dynamics; found by
+// tests/robustness/test_extreme.cpp).
+TEST(InteriorPoint, IterationLimitPointIsFeasibleOnBadlyScaledWeights) {
+  Problem p = test::straight_walk(75, 8, 0.15, 0.2, 0.02);
+  for (int k = 3; k <= 75; k += 3)
+    p.preview[static_cast<std::size_t>(k - 1)].zmp_ref += Vector2(0.2, -0.2);
+  p.initial.zmp = p.preview[0].zmp_ref;
+  int limited = 0;
+  for (const Weights& w : {Weights{1e-6, 1e-6, 0.0, 1.0}, Weights{1.0, 1e-6, 0.0, 1.0},
+                           Weights{1e-6, 1e-6, 0.0, 1e6}, Weights{1.0, 1.0, 0.0, 1e6}}) {
+    p.weights = w;
+    for (Method method : {Method::primal_dual, Method::barrier}) {
+      InteriorPointSolver solver(75, settings_for(method));
+      const SolveStatus status = solver.solve(p);
+      Weights solved = w;
+      solved.acceleration =
+          solver.settings().regularization * std::min({w.zmp, w.velocity, w.jerk});
+      const KktResiduals r = compute_kkt_residuals(p, solver.solution(), solved);
+      if (status == SolveStatus::solved) {
+        EXPECT_LE(r.max_relative(), kKktTolerance);
+        continue;
+      }
+      ASSERT_NE(status, SolveStatus::invalid_problem) << name(method);
+      if (status != SolveStatus::iteration_limit) continue;  // numerical_failure: reported
+      ++limited;
+      EXPECT_LE(r.dynamics_relative, kKktTolerance) << name(method) << " w_zmp " << w.zmp;
+      EXPECT_LE(r.bound_violation, kKktTolerance) << name(method) << " w_zmp " << w.zmp;
+    }
+  }
+  EXPECT_GT(limited, 0);  // else the case tests nothing
+}
+
 TEST(InteriorPoint, DeterministicResults) {
   test::RandomProblemOptions o;
   o.samples = 100;

@@ -67,6 +67,32 @@ TEST(NoAllocation, InteriorPointSolveColdAndWarm) {
   }
 }
 
+// With footstep variables (the bordered Newton system, docs/interior_point.md Sec. 7): cold,
+// warm (shifts and their multipliers from the guess), and a zero-width shift range.
+TEST(NoAllocation, InteriorPointSolveWithFootsteps) {
+  test::RandomProblemOptions o;
+  o.samples = 75;
+  o.outside = 0.3;
+  o.push = 0.5;
+  const Problem p1 = test::with_random_footsteps(test::random_problem(11, o), 11, 3);
+  const Problem p2 = test::with_random_footsteps(test::random_problem(12, o), 12, 3);
+  Problem p3 = p2;
+  p3.footsteps[1].shift_min.setZero(), p3.footsteps[1].shift_max.setZero();
+  for (const InteriorPointSettings& settings :
+       {InteriorPointSettings::tight(), InteriorPointSettings::paper_barrier()}) {
+    InteriorPointSolver solver(100, settings, 4);  // capacities above N and the footsteps
+    ASSERT_EQ(solver.solve(p1), SolveStatus::solved);  // warm-up: sizes the solution
+    const Solution previous = solver.solution();
+
+    const long before = test::allocation_count();
+    EXPECT_EQ(solver.solve(p2), SolveStatus::solved);
+    EXPECT_EQ(solver.solve(p1, previous), SolveStatus::solved);
+    EXPECT_EQ(solver.solve(p3), SolveStatus::solved);
+    EXPECT_GT(solver.info().iterations, 0);
+    EXPECT_EQ(test::allocation_count() - before, 0);
+  }
+}
+
 TEST(NoAllocation, DenseSolve) {
   test::RandomProblemOptions o;
   o.samples = 75;

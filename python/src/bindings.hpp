@@ -60,8 +60,8 @@ inline InArray to_array(const py::handle& h, const char* field) {
 }
 
 /// A d x N matrix (column k-1: sample k) as an (N, d) array (a copy).
-template <int D>
-py::array_t<double> samples_to_numpy(const Eigen::Matrix<double, D, Eigen::Dynamic>& m) {
+template <int D, typename Matrix>
+py::array_t<double> samples_to_numpy(const Matrix& m) {
   py::array_t<double> out({static_cast<py::ssize_t>(m.cols()), static_cast<py::ssize_t>(D)});
   if (m.size() > 0)
     std::memcpy(out.mutable_data(), m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
@@ -69,9 +69,8 @@ py::array_t<double> samples_to_numpy(const Eigen::Matrix<double, D, Eigen::Dynam
 }
 
 /// An (n, d) array into a d x n matrix; n < 0 takes the array's row count.
-template <int D>
-void numpy_to_samples(const py::handle& h, int n, const char* field,
-                      Eigen::Matrix<double, D, Eigen::Dynamic>& out) {
+template <int D, typename Matrix>
+void numpy_to_samples(const py::handle& h, int n, const char* field, Matrix& out) {
   const InArray a = to_array(h, field);
   const std::string expected =
       "(" + (n < 0 ? std::string("N") : std::to_string(n)) + ", " + std::to_string(D) + ")";

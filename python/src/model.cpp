@@ -184,7 +184,7 @@ void check_sizes(const Problem& p, const Solution& s) {
 
 /// A 2 x m matrix of a Solution (column i: footstep i) as an (m, 2) array, and back.
 void def_footsteps(py::class_<Solution>& c, const char* name,
-                   Eigen::Matrix<double, 2, Eigen::Dynamic> Solution::*field, const char* doc) {
+                   FootstepColumns Solution::*field, const char* doc) {
   c.def_property(
       name, [field](const Solution& s) { return samples_to_numpy<2>(s.*field); },
       [field, name](Solution& s, const py::object& v) {

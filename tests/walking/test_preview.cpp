@@ -267,7 +267,9 @@ TEST(PreviewBuilder, FootstepsFreezeBeforeLandingAndAreCounted) {
   // A frozen footstep's samples have no share.
   for (int k = 0; k < p.size(); ++k)
     for (const FootstepShare& f : p.preview[k].footsteps)
-      if (f.index >= 0) EXPECT_GE(b.first_variable() + f.index, 4);
+      if (f.index >= 0) {
+        EXPECT_GE(b.first_variable() + f.index, 4);
+      }
   // At most max_footsteps variables.
   a.freeze_before = 0;
   a.max_footsteps = 1;

@@ -76,6 +76,9 @@ struct FootstepShare {
   double share = 0.0;  ///< in (0, 1] when index >= 0
 };
 inline constexpr int kMaxFootstepsPerSample = 2;
+/// The most footstep variables a problem may have: solutions store their shifts inline
+/// (no heap), so that a solver's solve() allocates nothing when the count changes.
+inline constexpr int kMaxFootstepVariables = 16;
 
 struct PreviewSample {
   double T = 0.02;      ///< length of the interval ending at this sample [s], > 0
@@ -125,7 +128,7 @@ struct ProblemError {
 /// docs/formulation.md, Sec. 2.3).
 struct ProblemLimits {
   int max_samples = 100000;
-  int max_footsteps = 1000;               ///< footstep variables per problem
+  int max_footsteps = kMaxFootstepVariables;  ///< footstep variables per problem (at most that)
   double min_T = 1e-5, max_T = 10.0;      ///< [s]
   double min_h = 1e-5, max_h = 10.0;      ///< [s^2] (c^z / g)
   /// |T^3/6 - h T| must exceed this times max(T^3/6, h T): the ZMP must be controllable

@@ -1,11 +1,18 @@
 #pragma once
 // A primal-dual solution of the walking QP, in the world frame (docs/formulation.md, Sec. 2).
 
+#include <stdexcept>
+#include <string>
+
 #include <Eigen/Core>
 
 #include "zmpc/model/problem.hpp"
 
 namespace zmpc {
+
+/// 2 x m, m <= kMaxFootstepVariables, stored inline.
+using FootstepColumns =
+    Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxFootstepVariables>;
 
 struct Solution {
   /// Column k (k = 0..N-1): the jerk u_k applied from sample k to k+1.
@@ -20,12 +27,17 @@ struct Solution {
   Eigen::Matrix<double, 2, Eigen::Dynamic> bound_multiplier;
   /// Column i: s_i, the shift of footstep variable i in its own frame (eq. 7.1); the world
   /// shift is Problem::footsteps[i].world_shift(s_i). Empty without footstep variables.
-  Eigen::Matrix<double, 2, Eigen::Dynamic> footstep_shift;
+  FootstepColumns footstep_shift;
   /// Column i: nu_i, the multiplier of shift_min_i <= s_i <= shift_max_i (same signs as
   /// bound_multiplier).
-  Eigen::Matrix<double, 2, Eigen::Dynamic> footstep_multiplier;
+  FootstepColumns footstep_multiplier;
 
+  /// Throws std::invalid_argument for more than kMaxFootstepVariables footsteps.
   void resize(int n, int footsteps = 0) {
+    if (footsteps < 0 || footsteps > kMaxFootstepVariables)
+      throw std::invalid_argument("Solution: footsteps = " + std::to_string(footsteps) +
+                                  ": must lie in [0, " + std::to_string(kMaxFootstepVariables) +
+                                  "]");
     jerk.setZero(2, n);
     state.setZero(6, n);
     dynamics_multiplier.setZero(6, n);

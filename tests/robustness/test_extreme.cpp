@@ -149,7 +149,7 @@ void check_all(const Problem& p, const std::string& what, Tallies& t, Run run = 
   InteriorPointSolver ip(p.size());
   // Known gap (reported): at iteration_limit the interior-point point can be off the
   // dynamics (relative 2e-9 .. 1 on these families), which docs/interior_point.md promises
-  // only "normally"; checked by DISABLED_InteriorPointLimitPointMeetsTheDynamics. Until it
+  // only "normally"; checked by InteriorPointLimitPointMeetsTheDynamics. Until it
   // is fixed, only finiteness is required of it there.
   const Check ip_check{ip.settings().kkt_tolerance, !g_strict_ip, ip.settings().regularization};
   const SolveStatus is = ip.solve(p);
@@ -330,10 +330,9 @@ TEST(Extreme, DISABLED_DenseNeverClaimsGarbage) {
               "b1 relative " + std::to_string(relative), t);
 }
 
-// Known gap (reported, src/solvers/interior_point.cpp): iteration_limit points off the
-// dynamics on valid problems (relative 6e-3 for the first, 0.45 at N = 2000). Enable once
-// the best point it returns is feasible, as common.hpp's iteration_limit promises.
-TEST(Extreme, DISABLED_InteriorPointLimitPointMeetsTheDynamics) {
+// Was a known gap (iteration_limit points off the dynamics, relative 6e-3, 0.45 at N = 2000),
+// fixed in 77bfbf8: the best feasible iterate is returned, as common.hpp promises.
+TEST(Extreme, InteriorPointLimitPointMeetsTheDynamics) {
   g_strict_ip = true;
   Tallies t;
   Walk w;

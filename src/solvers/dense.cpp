@@ -48,6 +48,8 @@ void DenseSettings::validate() const {
     fail("dependence_tolerance", dependence_tolerance, "must be in [0, 1)");
   if (refinement_steps < 0 || refinement_steps > 100)
     fail("refinement_steps", refinement_steps, "must be in [0, 100]");
+  if (!(kkt_tolerance > 0.0) || std::isnan(kkt_tolerance))
+    fail("kkt_tolerance", kkt_tolerance, "must be positive");
 }
 
 struct DenseSolver::Workspace {
@@ -68,6 +70,7 @@ struct DenseSolver::Workspace {
   Solution solution;
   ActiveSet active;
   SolveInfo info;
+  char kkt_message[256] = {};  // the KKT self-check's message
   DenseInfo dense;
   ProblemError error;
 
@@ -459,6 +462,20 @@ SolveStatus DenseSolver::solve(const Problem& problem) {
   info.removed = wk.gi.dropped();
   info.active_set_size = wk.gi.active_count();
   info.objective = objective(problem, wk.solution);
+  if (wk.settings.check_kkt && info.status == SolveStatus::solved) {
+    info.kkt = compute_kkt_residuals(problem, wk.solution);
+    const double worst = info.kkt.max_relative();
+    if (!(worst <= wk.settings.kkt_tolerance)) {
+      std::snprintf(wk.kkt_message, sizeof wk.kkt_message,
+                    "the KKT residual %.3g of the result exceeds kkt_tolerance (stationarity "
+                    "%.3g, dynamics %.3g, bounds %.3g): the condensed problem is too "
+                    "ill-conditioned",
+                    worst, info.kkt.stationarity_relative, info.kkt.dynamics_relative,
+                    info.kkt.bound_violation);
+      info.message = wk.kkt_message;
+      info.status = SolveStatus::numerical_failure;
+    }
+  }
   const auto t3 = Clock::now();
   wk.dense.qp_time_us = microseconds(t1, t2);
   wk.dense.recover_time_us = microseconds(t2, t3);

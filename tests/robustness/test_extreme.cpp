@@ -217,9 +217,7 @@ TEST(Extreme, SamplePeriodsFrom1msTo500ms) {
       w.samples_per_step = std::max(1, static_cast<int>(0.8 / T));
       char what[64];
       std::snprintf(what, sizeof what, "T %g, c^z %g, N %d", T, height, w.samples);
-      // The dense solver at 0.5 s on a 0.3 m pendulum: DISABLED_DenseNeverClaimsGarbage.
-      const bool dense_ok = !(T == 0.5 && height == 0.3);
-      check_all(make(w), what, t, dense_ok ? Run::all : Run::sparse);
+      check_all(make(w), what, t, Run::all);
     }
   }
   print("T 1 ms..0.5 s", t);
@@ -309,11 +307,11 @@ TEST(Extreme, NearlyUncontrollableSamples) {
   print("nearly uncontrollable", t);
 }
 
-// Known gap (reported): on these the dense solver returns solved with the bounds violated
-// by micrometres to kilometres (it does not check its result against the problem, and the
-// condensed Hessian of a long or fast-diverging preview is too ill-conditioned). Enable
-// once it reports them.
-TEST(Extreme, DISABLED_DenseNeverClaimsGarbage) {
+// Was a known gap: on these the dense solver returned solved with the bounds violated by
+// micrometres to kilometres (the condensed Hessian of a long or fast-diverging preview is
+// too ill-conditioned). It now checks the KKT residuals of its result against the problem
+// (DenseSettings::kkt_tolerance) and reports numerical_failure.
+TEST(Extreme, DenseNeverClaimsGarbage) {
   Tallies t;
   Walk slow;  // T = 0.5 s on a 0.3 m pendulum: 4.6e-6 m outside
   slow.T = 0.5;

@@ -43,6 +43,12 @@ struct DenseSettings {
   /// with the residuals recomputed by the state recursion (eq. D.17) instead of from H and
   /// C; O(N^2) each. 0 returns the plain Goldfarb-Idnani result.
   int refinement_steps = 2;
+  /// After the solve the KKT residuals of the result are recomputed from the problem
+  /// (compute_kkt_residuals); above kkt_tolerance (max_relative) the status is
+  /// numerical_failure instead of solved: on long, fast-diverging previews the condensed
+  /// matrices lose every digit (docs/dense.md) and Goldfarb-Idnani may still end "optimal".
+  bool check_kkt = true;
+  double kkt_tolerance = 1e-6;
 
   /// Throws std::invalid_argument naming the field and its value.
   void validate() const;

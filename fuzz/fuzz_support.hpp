@@ -43,15 +43,10 @@ struct KnownFinding {
 inline constexpr KnownFinding kKnownFindings[] = {
     // src/walking/scenario.cpp quotes YAML values verbatim, newlines included.
     {"scenario", "error message of more than one line"},
-    // src/solvers/dense.cpp does not check its result: "solved" with the bounds violated
-    // on long or fast-diverging previews (the condensed Hessian is too ill-conditioned).
-    {"dense", "solved, but the recomputed relative KKT residual is too large"},
-    // src/solvers/interior_point.cpp: at its iteration limit, a point off the dynamics.
-    {"ip", "iteration_limit point violates the dynamics"},
-    // src/solvers/interior_point.cpp: warm started from a guess with huge or non-finite
-    // entries, an iteration_limit point outside the bounds (by 4.6e18 m, input
-    // fuzz/regressions/solvers/ip_warm_garbage_guess_bounds.bin).
-    {"ip warm", "iteration_limit point violates the bounds"},
+    // Fixed, their reproducers kept in fuzz/regressions/solvers/ and replayed strictly by
+    // FuzzCorpus.KnownFindingsAreFixed: the dense solver's unchecked "solved" (3a34a33), the
+    // interior point's iteration_limit point off the dynamics (77bfbf8) and, after a warm
+    // start from a garbage guess, outside the bounds by 4.6e18 m (session 3).
 };
 
 inline bool is_known(const char* target, const char* what) {

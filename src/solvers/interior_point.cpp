@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -70,6 +71,10 @@ constexpr int kMaxBarrierDecreases = 1000;
 // Cold start of a shift whose range has 0 on (or near) a bound: this fraction of the width
 // inside (eq. IP.26).
 constexpr double kShiftStartFraction = 0.05;
+// Warm start: a guessed multiplier whose rounding error alone (eps |v|) exceeds the largest
+// gradient term of the objective at the start carries no information about the problem
+// (every stationarity row it enters is then rounding noise): it is not used.
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 
 using Matrix2 = Eigen::Matrix2d;
 constexpr int kMaxShiftComponents = 2 * kMaxInteriorPointFootsteps;
@@ -118,6 +123,7 @@ struct InteriorPointSolver::Workspace {
   int n = 0;
   int m = 0;        // footstep variables
   int bounded = 0;  // the number of finite bounds (ZMP, and shifts of a non-zero range)
+  double max_coordinate = ProblemLimits{}.max_abs_coordinate;  // of the guesses used
 
   // Problem data in the rotated variables, sample k at column k-1 (eq. IP.1).
   Eigen::Matrix2Xd rot;                   // (cos, sin) of theta_k
@@ -250,6 +256,11 @@ struct InteriorPointSolver::Workspace {
   }
   void start(const Solution* guess);
   void start_multipliers(const Solution* guess);
+  bool start_is_feasible();
+  double gradient_scale() const;
+  // A guessed coordinate is used when finite and within the problem's max_abs_coordinate
+  // (ProblemLimits, the bound of every coordinate of a valid problem).
+  bool usable_coordinate(double v) const { return std::fabs(v) <= max_coordinate; }
   Residuals residuals();
   void set_hessian();
   bool factor();
@@ -347,7 +358,9 @@ void InteriorPointSolver::Workspace::load(const Problem& p) {
 // (the reference moved inside, for one-sided bounds). Warm: the guess's ZMP path, at least
 // warm_start_margin of the width inside (eq. IP.16). With footstep variables the shifts come
 // first (eq. IP.26): 0 (the plan) or the guess's, inside their ranges; the rectangles and
-// the reference move with them.
+// the reference move with them. A guessed coordinate that is not finite or exceeds the
+// problem's max_abs_coordinate is not used: that component starts cold (a 1e35 guess on a
+// one-sided bound would put the start where rounding, eps |v|, exceeds the bound tolerance).
 void InteriorPointSolver::Workspace::start(const Solution* guess) {
   const double margin = settings.warm_start_margin;
   const bool guessed_shifts = guess != nullptr && guess->footstep_count() == m;
@@ -356,7 +369,8 @@ void InteriorPointSolver::Workspace::start(const Solution* guess) {
       const double lo = sh_lo(a, i), hi = sh_hi(a, i);
       double v = lo;
       if (!shift_fixed(a, i)) {
-        const double g = guessed_shifts ? guess->footstep_shift(a, i) : NAN;
+        double g = guessed_shifts ? guess->footstep_shift(a, i) : NAN;
+        if (!usable_coordinate(g)) g = NAN;
         v = std::isfinite(g) ? g : 0.0;
         const bool fl = shift_lower(a, i), fu = shift_upper(a, i);
         if (fl && fu) {
@@ -380,7 +394,8 @@ void InteriorPointSolver::Workspace::start(const Solution* guess) {
     Vector2 g(NAN, NAN);  // the guess relative to the moved rectangle
     if (j < guessed) {
       const double gx = guess->state(0, j), gy = guess->state(3, j);
-      g << cs * gx + sn * gy - off(0, j), -sn * gx + cs * gy - off(1, j);
+      if (usable_coordinate(gx) && usable_coordinate(gy))  // both: the rotation mixes them
+        g << cs * gx + sn * gy - off(0, j), -sn * gx + cs * gy - off(1, j);
     }
     Vector2 w;  // zbar - off, inside [lower, upper]
     for (int a = 0; a < 2; ++a) {
@@ -424,32 +439,40 @@ void InteriorPointSolver::Workspace::start(const Solution* guess) {
 // s z >= c w_zmp s^2 (c = initial_complementarity, times warm_start_complementarity when
 // warm); the shifts' y likewise with the floor c h_i t, h_i = mu_i + w_zmp sum_k a_ki^2 the
 // curvature of the objective in s_i (eq. IP.26).
+// A guessed multiplier that is not finite is 0; one above gradient_scale() / eps (its
+// rounding alone would exceed every gradient term of the objective at the start) makes the
+// whole set untrustworthy: the multipliers are then estimated as for a cold start.
 void InteriorPointSolver::Workspace::start_multipliers(const Solution* guess) {
   lambda.leftCols(n).setZero();
   mu0.leftCols(n).setZero();
   nu0.leftCols(m).setZero();
   double c = settings.initial_complementarity;
+  bool estimate = guess == nullptr;
   if (guess != nullptr) {
     c *= settings.warm_start_complementarity;
+    const double limit = gradient_scale() / kEpsilon;
+    const auto take = [&](double v) {
+      if (std::isfinite(v) && std::fabs(v) <= limit) return v;
+      if (std::isfinite(v)) estimate = true;  // finite but huge: garbage
+      return 0.0;
+    };
     const int ml = std::min<int>(n, static_cast<int>(guess->dynamics_multiplier.cols()));
     const int mm = std::min<int>(n, static_cast<int>(guess->bound_multiplier.cols()));
     for (int j = 0; j < ml; ++j)
-      for (int i = 0; i < 6; ++i) {
-        const double l = guess->dynamics_multiplier(i, j);
-        lambda(i, j) = std::isfinite(l) ? l : 0.0;
-      }
+      for (int i = 0; i < 6; ++i) lambda(i, j) = take(guess->dynamics_multiplier(i, j));
     for (int j = 0; j < mm; ++j)
-      for (int a = 0; a < 2; ++a) {
-        const double v = guess->bound_multiplier(a, j);
-        mu0(a, j) = std::isfinite(v) ? v : 0.0;
-      }
+      for (int a = 0; a < 2; ++a) mu0(a, j) = take(guess->bound_multiplier(a, j));
     if (guess->footstep_multiplier.cols() == m)
       for (int i = 0; i < m; ++i)
-        for (int a = 0; a < 2; ++a) {
-          const double v = guess->footstep_multiplier(a, i);
-          nu0(a, i) = std::isfinite(v) ? v : 0.0;
-        }
-  } else {
+        for (int a = 0; a < 2; ++a) nu0(a, i) = take(guess->footstep_multiplier(a, i));
+    if (estimate) {
+      lambda.leftCols(n).setZero();
+      mu0.leftCols(n).setZero();
+      nu0.leftCols(m).setZero();
+      c = settings.initial_complementarity;
+    }
+  }
+  if (estimate) {
     ++info.iterations;  // one factorisation
     if (!estimate_multipliers()) {
       lambda.leftCols(n).setZero();
@@ -469,6 +492,31 @@ void InteriorPointSolver::Workspace::start_multipliers(const Solution* guess) {
       yl(a, i) = shift_lower(a, i) ? c * sh_curv(i) * tl(a, i) + max2(v, 0.0) : 0.0;
       yu(a, i) = shift_upper(a, i) ? c * sh_curv(i) * tu(a, i) + max2(-v, 0.0) : 0.0;
     }
+}
+
+// The largest gradient term of the objective at the current primal point, and 1 (the floor
+// of compute_kkt_residuals' stationarity scale): |w_zmp (zbar - zref)|, |w_vel cdot|,
+// |w_acc cddot|, |w_jerk u|, |mu_i s_i| (eq. IP.3, IP.22).
+double InteriorPointSolver::Workspace::gradient_scale() const {
+  double g = 1.0;
+  for (int j = 0; j < n; ++j) {
+    for (int a = 0; a < 2; ++a) {
+      const int o = 3 * a;
+      g = max2(g, std::fabs(w_zmp * (cbar(o, j) - off(a, j) - ref(a, j))));
+      g = max2(g, max2(std::fabs(w_vel * cbar(o + 1, j)), std::fabs(w_acc * cbar(o + 2, j))));
+      g = max2(g, std::fabs(w_jerk * u(a, j)));
+    }
+  }
+  for (int i = 0; i < m; ++i)
+    for (int a = 0; a < 2; ++a) g = max2(g, std::fabs(sh_weight(i) * sh(a, i)));
+  return std::isfinite(g) ? g : INFINITY;
+}
+
+// A start meets the dynamics and the bounds as keep_best() measures them (within
+// kkt_tolerance, the iteration_limit promise): a cold start always does up to rounding.
+bool InteriorPointSolver::Workspace::start_is_feasible() {
+  const Residuals r = residuals();
+  return r.dynamics <= settings.kkt_tolerance && r.bounds <= settings.kkt_tolerance;
 }
 
 // r_p = E v - e: A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k (world frame, eq. IP.4), and
@@ -1387,6 +1435,13 @@ SolveStatus InteriorPointSolver::solve_impl(const Problem& problem, const Soluti
   }
   w.load(problem);
   w.start(guess);
+  // A guess must not make the result worse than a cold start: a warm start that misses the
+  // dynamics or the bounds (states driven huge by the guessed path, rounding beyond the
+  // bound tolerance) is replaced by the cold one, whose best iterate is then feasible.
+  if (guess != nullptr && !w.start_is_feasible()) {
+    guess = nullptr;
+    w.start(nullptr);
+  }
   w.start_multipliers(guess);
   w.best_merit = INFINITY;
   w.best_feasible = false;

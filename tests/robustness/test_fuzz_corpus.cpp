@@ -47,12 +47,15 @@ TEST(FuzzCorpus, ProblemJson) { EXPECT_GE(replay("problem_json", problem_json), 
 TEST(FuzzCorpus, Scenario) { EXPECT_GE(replay("scenario", scenario), 5); }
 TEST(FuzzCorpus, Solvers) { EXPECT_GE(replay("solvers", solvers), 5); }
 
-// The known findings (fuzz_support.hpp, kKnownFindings) with their reproducers in
-// fuzz/regressions/<target>/, replayed strictly: aborts at the first one that still fails.
-// Disabled until the fixes land in src/ (then delete the kKnownFindings entry and enable).
-TEST(FuzzCorpus, DISABLED_KnownFindingsAreFixed) {
+// The reproducers of the fixed findings of the solvers target (fuzz/regressions/solvers/:
+// the dense solver's unchecked "solved", the interior point's iteration_limit points off the
+// dynamics and, warm started from garbage, off the bounds), replayed strictly (no
+// kKnownFindings allowance): aborts at the first one that fails again.
+TEST(FuzzCorpus, KnownFindingsAreFixed) {
   setenv("ZMPC_FUZZ_STRICT", "1", 1);
-  replay_dir(fs::path(ZMPC_FUZZ_CORPUS) / ".." / "regressions" / "solvers", solvers);
+  EXPECT_GE(replay_dir(fs::path(ZMPC_FUZZ_CORPUS) / ".." / "regressions" / "solvers", solvers),
+            3);
+  unsetenv("ZMPC_FUZZ_STRICT");
 }
 
 // Seeded random bytes through the solver target: every input decodes into a problem.

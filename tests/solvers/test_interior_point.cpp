@@ -4,6 +4,7 @@
 // many active bounds, infinite bounds, warm start, limits and bad input.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -234,6 +235,82 @@ TEST_P(BothMethods, WrongWarmStartsStillSolve) {
                            "seed " + std::to_string(seed));
     }
   }
+}
+
+// A guess with garbage (1e300, +-inf, NaN, or the 1e35 of the fuzz input
+// fuzz/regressions/solvers/ip_warm_garbage_guess_bounds.bin) in one field, at the first, a
+// middle and the last column, on a problem with one-sided and free ZMP axes (where the start
+// cannot clip a guess into the bounds): never worse than a cold start. Without a limit the
+// warm solve is solved to the cold optimum; with max_iterations = 3 the point returned meets
+// the dynamics and the bounds (common.hpp), all recomputed from the problem. Before the
+// guess was sanitised, 1e300 or 1e35 on a one-sided axis gave a non-finite or far-outside
+// point, and 1e300 multipliers a numerical_failure.
+TEST_P(BothMethods, GarbageInAnyGuessFieldIsNeverWorseThanAColdStart) {
+  const Method method = GetParam();
+  const double garbage[] = {1e300, -1e300, INFINITY, -INFINITY, NAN, 1e35};
+  enum Field { zmp_x, zmp_y, velocity, jerk, lambda, mu, kFields };
+  const char* field_name[] = {"zmp x", "zmp y", "velocity", "jerk", "lambda", "mu"};
+  int cases = 0;
+  for (std::uint64_t seed = 700; seed < 703; ++seed) {
+    test::RandomProblemOptions o;
+    o.samples = 40;
+    o.outside = 0.4;
+    o.push = 0.3;
+    Problem p = test::random_problem(seed, o);
+    int k = 0;
+    for (auto& q : p.preview) {  // as InfiniteBounds, mode 0, and one free axis in four
+      ++k;
+      for (int a = 0; a < 2; ++a) {
+        if ((k + a) % 3 == 0) q.zmp_min(a) = -INFINITY;
+        if ((k + 2 * a) % 4 == 1) q.zmp_max(a) = INFINITY;
+      }
+    }
+    InteriorPointSolver cold(o.samples, settings_for(method));
+    ASSERT_EQ(cold.solve(p), SolveStatus::solved) << cold.info().message;
+    const Solution good = cold.solution();
+    const double optimum = cold.info().objective;
+    for (int f = 0; f < kFields; ++f) {
+      for (double value : garbage) {
+        Solution guess = good;
+        for (int j : {0, o.samples / 2, o.samples - 1}) {
+          if (f == zmp_x) guess.state(0, j) = value;
+          if (f == zmp_y) guess.state(3, j) = value;
+          if (f == velocity) guess.state(1, j) = guess.state(4, j) = value;
+          if (f == jerk) guess.jerk.col(j).setConstant(value);
+          if (f == lambda) guess.dynamics_multiplier.col(j).setConstant(value);
+          if (f == mu) guess.bound_multiplier.col(j).setConstant(value);
+        }
+        char what[96];
+        std::snprintf(what, sizeof what, "%s seed %d, %s = %g", name(method),
+                      static_cast<int>(seed), field_name[f], value);
+        for (int limit : {200, 3}) {
+          InteriorPointSettings settings = settings_for(method);
+          settings.max_iterations = limit;
+          InteriorPointSolver solver(o.samples, settings);
+          const SolveStatus status = solver.solve(p, guess);
+          const Solution& s = solver.solution();
+          ++cases;
+          const bool finite = s.state.allFinite() && s.jerk.allFinite();
+          EXPECT_TRUE(finite) << what << ": " << to_string(status);
+          if (!finite) continue;
+          const KktResiduals r = compute_kkt_residuals(p, s);
+          if (limit == 200) {
+            EXPECT_EQ(status, SolveStatus::solved)
+                << what << ": " << to_string(status) << ", " << solver.info().message;
+            if (status != SolveStatus::solved) continue;
+            EXPECT_LE(r.max_relative(), kKktTolerance) << what;
+            expect_relative_near(solver.info().objective, optimum, kObjectiveTolerance, what);
+            continue;
+          }
+          EXPECT_TRUE(status == SolveStatus::iteration_limit || status == SolveStatus::solved)
+              << what << ": " << to_string(status) << ", " << solver.info().message;
+          EXPECT_LE(r.dynamics_relative, kKktTolerance) << what << ", max_iterations 3";
+          EXPECT_LE(r.bound_violation, kKktTolerance) << what << ", max_iterations 3";
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, 3 * kFields * 6 * 2);
 }
 
 TEST_P(BothMethods, IterationLimitReturnsAFeasiblePoint) {

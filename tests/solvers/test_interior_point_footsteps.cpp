@@ -5,6 +5,7 @@
 // the iteration limit and bad input.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -139,6 +140,67 @@ TEST_P(BothMethods, ZeroWidthOneSidedAndUnboundedShiftRanges) {
     pinned_force += s.footstep_multiplier.col(0).lpNorm<Eigen::Infinity>() > 1.0;
   }
   EXPECT_GT(pinned_force, 6);  // the pinned footsteps must be pushed on
+}
+
+// A guess with garbage (1e300, +-inf, NaN, 1e35) in the shifts, their multipliers or the
+// ZMP path, with one-sided and unbounded shift ranges (where the start cannot clip a guessed
+// shift into its range): never worse than a cold start. Without a limit the warm solve
+// gives the cold optimum; with max_iterations = 3 its point meets the dynamics and the
+// bounds (common.hpp), recomputed from the problem (shift bounds included).
+TEST_P(BothMethods, GarbageInTheGuessedShiftsIsNeverWorseThanAColdStart) {
+  const Method method = GetParam();
+  const double garbage[] = {1e300, -1e300, INFINITY, -INFINITY, NAN, 1e35};
+  enum Field { shift, shift_multiplier, zmp, kFields };
+  const char* field_name[] = {"shift", "shift multiplier", "zmp"};
+  int cases = 0;
+  for (std::uint64_t seed = 3000; seed < 3002; ++seed) {
+    Problem p = footstep_problem(seed, 60, 3, 1);
+    p.footsteps[1].shift_min.x() = -INFINITY;  // one-sided in x
+    p.footsteps[2].shift_min.setConstant(-INFINITY);
+    p.footsteps[2].shift_max.setConstant(INFINITY);  // unbounded
+    for (auto& q : p.preview) q.zmp_max.x() = INFINITY;  // the ZMP one-sided in x
+    InteriorPointSolver cold(60, settings_for(method));
+    ASSERT_EQ(cold.solve(p), SolveStatus::solved) << cold.info().message;
+    const Solution good = cold.solution();
+    const double optimum = cold.info().objective;
+    for (int f = 0; f < kFields; ++f) {
+      for (double value : garbage) {
+        Solution guess = good;
+        if (f == shift) guess.footstep_shift.setConstant(value);
+        if (f == shift_multiplier) guess.footstep_multiplier.setConstant(value);
+        if (f == zmp) guess.state.row(0).setConstant(value);
+        char what[96];
+        std::snprintf(what, sizeof what, "%s seed %d, %s = %g", name(method),
+                      static_cast<int>(seed), field_name[f], value);
+        for (int limit : {200, 3}) {
+          InteriorPointSettings settings = settings_for(method);
+          settings.max_iterations = limit;
+          InteriorPointSolver solver(60, settings);
+          const SolveStatus status = solver.solve(p, guess);
+          const Solution& s = solver.solution();
+          ++cases;
+          const bool finite =
+              s.state.allFinite() && s.jerk.allFinite() && s.footstep_shift.allFinite();
+          EXPECT_TRUE(finite) << what << ": " << to_string(status);
+          if (!finite) continue;
+          const KktResiduals r = compute_kkt_residuals(p, s);
+          if (limit == 200) {
+            EXPECT_EQ(status, SolveStatus::solved)
+                << what << ": " << to_string(status) << ", " << solver.info().message;
+            if (status != SolveStatus::solved) continue;
+            EXPECT_LE(r.max_relative(), kKktTolerance) << what << " " << describe(r);
+            expect_relative_near(solver.info().objective, optimum, kObjectiveTolerance, what);
+            continue;
+          }
+          EXPECT_TRUE(status == SolveStatus::iteration_limit || status == SolveStatus::solved)
+              << what << ": " << to_string(status) << ", " << solver.info().message;
+          EXPECT_LE(r.dynamics_relative, kKktTolerance) << what << ", max_iterations 3";
+          EXPECT_LE(r.bound_violation, kKktTolerance) << what << ", max_iterations 3";
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, 2 * kFields * 6 * 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(InteriorPointFootsteps, BothMethods,

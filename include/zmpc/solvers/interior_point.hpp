@@ -119,9 +119,14 @@ class InteriorPointSolver {
   /// warm_start_margin, seeds the Sec. V-A recursion; its dynamics multipliers seed lambda
   /// and its bound multipliers z (the barrier method uses lambda and a smaller kappa_0).
   /// Columns beyond the guess's size, and non-finite entries, start at the rectangle centre
-  /// and with zero multipliers. With footstep variables, the guess's shifts and their
-  /// multipliers are used when its footstep count equals the problem's (else the shifts
-  /// start at 0, the planned footsteps).
+  /// and with zero multipliers; so do guessed ZMP points and shifts beyond
+  /// ProblemLimits::max_abs_coordinate. A guessed multiplier too large to carry information
+  /// (eps |v| above every gradient term at the start) makes the multipliers start as cold
+  /// (estimated, eq. IP.14); a warm start that misses the dynamics or the bounds is
+  /// replaced by the cold start. A guess never voids the iteration_limit promise (the
+  /// returned point meets the dynamics and the bounds). With footstep variables, the
+  /// guess's shifts and their multipliers are used when its footstep count equals the
+  /// problem's (else the shifts start at 0, the planned footsteps).
   /// An empty guess (size 0) is a cold start. Measured on closed-loop walks: primal-dual
   /// 60% fewer Newton steps, barrier 25% fewer.
   SolveStatus solve(const Problem& problem, const Solution& guess);

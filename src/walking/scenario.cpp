@@ -33,6 +33,30 @@ std::string fmt(double v) {
   return buf;
 }
 
+/// Text from the file as it goes into a message: control characters escaped (\n, \t,
+/// \r, \xHH), so that the message stays one line whatever a quoted value or key holds.
+std::string printable(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c != 0x7f) {
+      out += ch;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(c));
+      out += buf;
+    }
+  }
+  return out;
+}
+
 /// A YAML node with its path and where it sits in the source, for messages.
 class Field {
  public:
@@ -52,13 +76,14 @@ class Field {
     if (node_.IsScalar()) {
       value = node_.Scalar();
       if (value.size() > 40) value = value.substr(0, 37) + "...";
-      value = " = " + value;
+      value = " = " + printable(value);
     }
     throw std::invalid_argument(where() + value + ": " + what);
   }
   Field child(YAML::Node node, const std::string& name, int line = -1) const {
     if (line < 0) line = node.Mark().line >= 0 ? node.Mark().line : line_;
-    return Field(source_, std::move(node), path_.empty() ? name : path_ + "." + name, line);
+    const std::string key = printable(name);
+    return Field(source_, std::move(node), path_.empty() ? key : path_ + "." + key, line);
   }
   Field item(YAML::Node node, std::size_t i) const {
     const int line = node.Mark().line >= 0 ? node.Mark().line : line_;
@@ -267,6 +292,20 @@ std::vector<Footstep> parse_footsteps(const Field& f) {
   return generate_footsteps(g);
 }
 
+/// Generated footsteps must lie within the ranges of an explicit list (x, y within 1e5 m,
+/// theta within 1e3 rad), so that every preview window keeps its coordinates and angles
+/// well inside ProblemLimits::max_abs_coordinate.
+void check_generated(const Field& f, const std::vector<Footstep>& steps) {
+  if (f.node().IsSequence()) return;  // explicit: checked item by item
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const Footstep& s = steps[i];
+    if (std::fabs(s.x) > 1e5 || std::fabs(s.y) > 1e5 || std::fabs(s.theta) > 1e3)
+      f.fail("generated footstep " + std::to_string(i) + " at (x, y, theta) = (" + fmt(s.x) +
+             ", " + fmt(s.y) + ", " + fmt(s.theta) +
+             "): outside |x|, |y| <= 1e5 m, |theta| <= 1e3 rad");
+  }
+}
+
 void parse_timing(const Field& f, Tick dt, Timing& timing) {
   Map m(f, {"single_support", "double_support", "initial_double_support",
             "final_double_support"});
@@ -318,7 +357,7 @@ HeightProfile parse_height(const Field& f) {
 
 void parse_weights(const Field& f, Weights& w) {
   Map m(f, {"zmp", "velocity", "acceleration", "jerk"});
-  constexpr double kMax = 1e12;
+  const double kMax = ProblemLimits{}.max_weight;
   auto positive = [&](const Field& x) {
     const double v = x.positive();
     if (v > kMax) x.fail("must be at most " + fmt(kMax));
@@ -374,6 +413,11 @@ void parse_disturbances(const Field& f, Tick dt, const Robot& robot,
       const Vector2 j = impulse->vector2();
       if (j.cwiseAbs().maxCoeff() > 1e6) impulse->fail("too large");
       d.delta_velocity = j / robot.mass;
+      // The same limit as a velocity given directly.
+      if (d.delta_velocity.cwiseAbs().maxCoeff() > 100.0)
+        impulse->fail("too large: a velocity jump of " +
+                      fmt(d.delta_velocity.cwiseAbs().maxCoeff()) + " m/s for robot.mass = " +
+                      fmt(robot.mass) + " kg (at most 100 m/s per axis)");
     } else {
       d.delta_velocity = velocity->vector2();
       if (d.delta_velocity.cwiseAbs().maxCoeff() > 100.0)
@@ -392,7 +436,8 @@ void parse_adaptation(const Field& f, Tick dt, FootstepAdaptation& a) {
   if (auto v = m.get("enabled")) a.enabled = v->boolean();
   if (auto v = m.get("weight")) {
     a.weight = v->positive();
-    if (a.weight > 1e12) v->fail("must be at most 1e+12");
+    if (a.weight > ProblemLimits{}.max_weight)
+      v->fail("must be at most " + fmt(ProblemLimits{}.max_weight));
   }
   if (auto v = m.get("shift")) {
     Map sm(*v, {"x", "y", "mirror_right"});
@@ -435,7 +480,9 @@ void check_nesting(const std::string& text, const std::string& source) {
 
 }  // namespace
 
-Scenario parse_scenario(const std::string& text, const std::string& source) {
+namespace {
+
+Scenario parse_text(const std::string& text, const std::string& source) {
   if (text.size() > kMaxScenarioBytes)
     throw std::invalid_argument(source + ": " + std::to_string(text.size()) +
                                 " bytes: larger than the limit of " +
@@ -470,6 +517,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     const Field footsteps = m.require("footsteps");
     try {
       sc.footsteps = parse_footsteps(footsteps);
+      check_generated(footsteps, sc.footsteps);
       (void)WalkPlan(sc.footsteps, sc.timing, sc.robot.foot);  // validates the sequence
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
@@ -479,8 +527,29 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 
     Field period_field = top;
     parse_preview(m.require("preview"), dt, sc.preview, period_field);
+    // The sample lengths within the problems' limits (ProblemLimits::min_T, max_T): T is
+    // preview.period, and down to one control period for the first sample (first_sample =
+    // control) or within a phase (sampling = aligned).
+    const ProblemLimits limits;
+    const double period = to_seconds(sc.preview.period);
+    if (period < limits.min_T || period > limits.max_T)
+      period_field.fail("must be in [" + fmt(limits.min_T) + ", " + fmt(limits.max_T) +
+                        "] s (the problems' sample length, ProblemLimits::min_T, max_T)");
+    const bool control_long = sc.preview.sampling == Sampling::aligned ||
+                              sc.preview.first_sample == FirstSample::control;
+    if (control_long && to_seconds(dt) < limits.min_T)
+      dt_field.fail("must be at least " + fmt(limits.min_T) +
+                    " s (ProblemLimits::min_T) with preview.sampling = aligned or "
+                    "first_sample = control, where a sample can last one control period");
     sc.height = HeightProfile(sc.robot.com_height);
     if (auto v = m.get("height")) sc.height = parse_height(*v);
+    // h = c^z / g within ProblemLimits::min_h, max_h (the ranges of com_height and the
+    // knots' z keep it there; checked in case either changes).
+    if (sc.height.min() / kGravity < limits.min_h || sc.height.max() / kGravity > limits.max_h)
+      m.get("height").value_or(m.require("robot")).fail(
+          "CoM heights from " + fmt(sc.height.min()) + " to " + fmt(sc.height.max()) +
+          " m: h = c^z / g must be in [" + fmt(limits.min_h) + ", " + fmt(limits.max_h) +
+          "] s^2 (ProblemLimits::min_h, max_h)");
     if (auto v = m.get("weights")) parse_weights(*v, sc.weights);
     if (auto v = m.get("solver")) parse_solver(*v, sc.solver);
     if (auto v = m.get("disturbances")) parse_disturbances(*v, dt, sc.robot, sc.disturbances);
@@ -560,20 +629,36 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   return sc;
 }
 
+static_assert(kMaxPreviewSamples <= ProblemLimits{}.max_samples,
+              "a scenario's preview must fit the problems' sample limit");
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  try {
+    return parse_text(text, source);
+  } catch (const std::invalid_argument& e) {
+    // Every message one line, whatever the file, its name or yaml-cpp put into it (the
+    // values and keys quoted above are escaped already: printable is idempotent).
+    throw std::invalid_argument(printable(e.what()));
+  }
+}
+
 Scenario load_scenario(const std::string& path) {
+  const std::string name = printable(path);
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw std::invalid_argument(path + ": cannot open: " + std::strerror(errno));
+    throw std::invalid_argument(name + ": cannot open: " + std::strerror(errno));
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
-  if (size < 0) throw std::invalid_argument(path + ": cannot read");
+  if (size < 0) throw std::invalid_argument(name + ": cannot read");
   if (static_cast<std::size_t>(size) > kMaxScenarioBytes)
-    throw std::invalid_argument(path + ": " + std::to_string(size) +
+    throw std::invalid_argument(name + ": " + std::to_string(size) +
                                 " bytes: larger than the limit of " +
                                 std::to_string(kMaxScenarioBytes));
   in.seekg(0, std::ios::beg);
   std::string text(static_cast<std::size_t>(size), '\0');
-  if (!in.read(text.data(), size)) throw std::invalid_argument(path + ": cannot read");
+  if (!in.read(text.data(), size)) throw std::invalid_argument(name + ": cannot read");
   return parse_scenario(text, path);
 }
 

@@ -130,23 +130,105 @@ TEST(BadScenario, SizesAtAndPastTheLimits) {
   EXPECT_NE(scenario_error(replaced(straight(), "com_height: 0.8", "com_height: 1e308")), "");
 }
 
-// Known gap (reported): the scenario reader accepts preview periods from 1 us, below the
-// problems' ProblemLimits::min_T = 10 us, so every QP of such a walk is invalid_problem.
-// Enable once scenario.cpp rejects them.
-TEST(BadScenario, DISABLED_PreviewPeriodBelowTheProblemLimitIsRejected) {
+// The preview's sample lengths within ProblemLimits::min_T (10 us): the scenario reader
+// used to accept periods from 1 us, and every QP of such a walk was invalid_problem.
+TEST(BadScenario, PreviewPeriodBelowTheProblemLimitIsRejected) {
+  ASSERT_EQ(ProblemLimits{}.min_T, 1e-5);
   std::string tiny = replaced(straight(), "control_period: 0.02", "control_period: 0.000001");
-  tiny = replaced(tiny, "period: 0.02\n", "period: 0.000002\n");
-  EXPECT_NE(scenario_error(tiny), "");  // today: parses, and its first QP is invalid
+  const std::string below = replaced(tiny, "period: 0.02\n", "period: 0.000002\n");
+  EXPECT_TRUE(contains(scenario_error(below), "preview.period = 0.000002: must be in [1e-05, "))
+      << scenario_error(below);
+  // At the limit: 10 us samples give valid problems (scenario_error checks the first QP).
+  EXPECT_EQ(scenario_error(replaced(tiny, "period: 0.02\n", "period: 0.00001\n")), "");
+  // A control period below min_T with samples that can last one control period: the
+  // first sample (first_sample = control) or within a phase (sampling = aligned).
+  tiny = replaced(tiny, "period: 0.02\n", "period: 0.00002\n");
+  EXPECT_EQ(scenario_error(tiny), "");  // uniform, regular: every sample lasts 20 us
+  const std::string control = replaced(tiny, "sampling: uniform",
+                                       "sampling: uniform\n  first_sample: control");
+  EXPECT_TRUE(contains(scenario_error(control), "control_period = 0.000001: must be at least"))
+      << scenario_error(control);
+  const std::string aligned = replaced(tiny, "sampling: uniform", "sampling: aligned");
+  EXPECT_TRUE(contains(scenario_error(aligned), "control_period = 0.000001: must be at least"))
+      << scenario_error(aligned);
+  // The same control period with first_sample = control gives a first QP whose first sample
+  // is 1 us long, which check_problem refuses: what the reader now prevents.
+  Problem p;
+  walking::PreviewSettings settings;
+  settings.samples = 10;
+  settings.period = 20;
+  settings.first_sample = walking::FirstSample::control;
+  walking::PreviewBuilder builder(settings, 1);
+  const Scenario sc = parse_scenario(straight(), "walk.yaml");
+  builder.build(sc.plan(), sc.height, 0, walking::CoMState{}, p);
+  EXPECT_EQ(p.preview[0].T, 1e-6);
+  EXPECT_FALSE(check_problem(p).ok);
 }
 
-// Known gap (reported): src/walking/scenario.cpp quotes a scalar value (and a key) verbatim
-// in its message, so a quoted value or key holding a newline gives an error of two lines
-// (`zmpc walk` prints it as such). Enable once the reader escapes control characters.
-TEST(BadScenario, DISABLED_ValueOrKeyWithANewlineGivesOneLine) {
-  // scenario_error checks that the message is one line.
-  EXPECT_NE(scenario_error(replaced(straight(), "com_height: 0.8", "com_height: \"0.8\\nx\"")),
+// The other numbers a scenario feeds into the problems: generated footsteps (coordinates,
+// angles) and impulses (the CoM velocity) within the ranges of their explicit forms.
+TEST(BadScenario, GeneratedFootstepsAndImpulsesWithinTheExplicitRanges) {
+  // Explicit footsteps take |x|, |y| <= 1e5 m and |theta| <= 1e3 rad; generated ones now
+  // too (they could reach 1e7 m and 1.5e6 rad, past ProblemLimits::max_abs_coordinate).
+  const std::string far = replaced(straight(), "first_swing: left",
+                                   "first_swing: left\n  start: {x: 99999.9}");
+  EXPECT_TRUE(contains(scenario_error(far),
+                       "footsteps: generated footstep 2 at (x, y, theta) = (100000.1, "))
+      << scenario_error(far);
+  EXPECT_EQ(scenario_error(replaced(straight(), "first_swing: left",
+                                    "first_swing: left\n  start: {x: 99990}")),
             "");
-  EXPECT_NE(scenario_error("\"na\\nme\": x\n" + straight()), "");
+  const std::string spinning = replaced(replaced(straight(), "steps: 10", "steps: 1000"),
+                                        "step_width: 0.2", "step_width: 0.2\n  turn: 1.5");
+  EXPECT_TRUE(contains(scenario_error(spinning), "outside |x|, |y| <= 1e5 m, |theta| <= 1e3"))
+      << scenario_error(spinning);
+  // An impulse over the mass: at most 100 m/s per axis, as a velocity given directly.
+  const std::string push = straight() + "disturbances:\n  - {t: 1.0, impulse: [";
+  EXPECT_EQ(scenario_error(push + "4000, 0]}\n"), "");  // 100 m/s for 40 kg
+  const std::string hard = scenario_error(push + "1e6, 0]}\n");  // 25000 m/s
+  EXPECT_TRUE(contains(hard, "disturbances[0].impulse: too large: a velocity jump of 25000"))
+      << hard;
+  EXPECT_TRUE(contains(scenario_error(straight() + "disturbances:\n  - {t: 1.0, velocity: "
+                                                   "[0, 101]}\n"),
+                       "too large"));
+}
+
+// The reader's ranges for the CoM height lie within ProblemLimits::min_h, max_h: both ends
+// give valid problems.
+TEST(BadScenario, HeightsAtTheReadersLimitsGiveValidProblems) {
+  EXPECT_EQ(scenario_error(replaced(straight(), "com_height: 0.8", "com_height: 0.01")), "");
+  EXPECT_NE(scenario_error(replaced(straight(), "com_height: 0.8", "com_height: 0.0099")), "");
+  EXPECT_EQ(scenario_error(replaced(straight(), "com_height: 0.8", "com_height: 10")), "");
+  EXPECT_NE(scenario_error(replaced(straight(), "com_height: 0.8", "com_height: 10.01")), "");
+  EXPECT_GE(0.01 / kGravity, ProblemLimits{}.min_h);
+  EXPECT_LE(10.0 / kGravity, ProblemLimits{}.max_h);
+}
+
+// A quoted value or key holding a newline or another control character: the reader used
+// to quote it verbatim, giving an error of two lines (`zmpc walk` printed it as such).
+TEST(BadScenario, ValueOrKeyWithANewlineGivesOneLine) {
+  // scenario_error checks that the message is one line.
+  const std::string value =
+      scenario_error(replaced(straight(), "com_height: 0.8", "com_height: \"0.8\\nx\""));
+  EXPECT_TRUE(contains(value, "robot.com_height = 0.8\\nx: must be a number")) << value;
+  const std::string key = scenario_error("\"na\\nme\": x\n" + straight());
+  EXPECT_TRUE(contains(key, "na\\nme: unknown key")) << key;
+  const std::string tab = scenario_error(replaced(straight(), "name: straight",
+                                                  "name: \"a\\x01b\\tc\"\n\"\\r\": 1"));
+  EXPECT_TRUE(contains(tab, "\\r: unknown key")) << tab;
+  const std::string other = scenario_error(
+      replaced(straight(), "com_height: 0.8", "com_height: \"a\\x01b\\tc\\x7f\""));
+  EXPECT_TRUE(contains(other, "robot.com_height = a\\x01b\\tc\\x7f: must be a number"))
+      << other;
+  // A source name with a newline (a file name may hold one).
+  try {
+    parse_scenario("x: 1\n", "walk\n.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "walk\\n.yaml:1: x: unknown key (expected one of: name, robot, "
+                           "footsteps, timing, control_period, preview, height, weights, "
+                           "solver, disturbances, fall, adaptation)");
+  }
 }
 
 TEST(BadScenario, GarbageTagsAndEncodings) {

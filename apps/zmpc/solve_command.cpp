@@ -1,6 +1,5 @@
 // `zmpc solve`: one problem (JSON) in, its solution (JSON) out. docs/io.md.
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -12,9 +11,7 @@
 
 #include "commands.hpp"
 #include "zmpc/io/problem_json.hpp"
-#include "zmpc/solvers/active_set.hpp"
-#include "zmpc/solvers/dense.hpp"
-#include "zmpc/solvers/interior_point.hpp"
+#include "zmpc/io/solve.hpp"
 
 namespace zmpc::cli {
 namespace {
@@ -28,97 +25,16 @@ struct SolveOptions {
   bool compact = false;
 };
 
-/// What a solver leaves: the solution, its info, and its message (copied: info.message may
-/// point into the solver's memory).
-struct SolverRun {
-  Solution solution;
-  SolveInfo info;
-  std::string message;
-};
-
-void run_active_set(const Problem& problem, const SolveOptions& options, SolverRun& run) {
-  ActiveSetSettings settings;  // defaults, cold start
-  if (options.mode == "approximate") settings.mode = ActiveSetSettings::Mode::approximate;
-  if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
-  ActiveSetSolver solver(problem.size(), settings,
-                         std::min(problem.footstep_count(), kMaxActiveSetFootsteps));
-  solver.solve(problem);
-  run.solution = solver.solution();
-  run.info = solver.info();
-  run.message = run.info.message != nullptr ? run.info.message : "";
-}
-
-void run_dense(const Problem& problem, const SolveOptions&, SolverRun& run) {
-  DenseSolver solver(problem.size());  // condensed formulation + Goldfarb-Idnani
-  solver.solve(problem);
-  run.solution = solver.solution();
-  run.info = solver.info();
-  run.message = run.info.message != nullptr ? run.info.message : "";
-}
-
-void run_interior_point(const Problem& problem, const SolveOptions& options, SolverRun& run) {
-  InteriorPointSettings settings;  // defaults (primal-dual, tight), cold start
-  if (options.mode == "barrier") settings.method = InteriorPointSettings::Method::barrier;
-  if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
-  InteriorPointSolver solver(problem.size(), settings,
-                             std::min(problem.footstep_count(), kMaxActiveSetFootsteps));
-  solver.solve(problem);
-  run.solution = solver.solution();
-  run.info = solver.info();
-  run.message = run.info.message != nullptr ? run.info.message : "";
-}
-
-using SolveFunction = void (*)(const Problem&, const SolveOptions&, SolverRun&);
-
-/// The solvers, one line each; solve == nullptr: named but not written yet.
-struct SolverEntry {
-  const char* name;
-  const char* description;
-  SolveFunction solve;
-  const char* modes;  // the values of --mode, first the default; nullptr: none
-  bool takes_max_iterations;
-};
-
-constexpr SolverEntry kSolvers[] = {
-    {"as", "exact primal active set (ActiveSetSolver), the default", run_active_set,
-     "exact, approximate", true},
-    {"ip", "interior point (InteriorPointSolver)", run_interior_point, "primal-dual, barrier",
-     true},
-    {"dense", "dense condensed formulation, Goldfarb-Idnani (the paper's baseline)", run_dense,
-     nullptr, false},
-};
-
-std::string available_solvers() {
-  std::string list;
-  for (const SolverEntry& s : kSolvers)
-    if (s.solve != nullptr) list += (list.empty() ? "" : ", ") + std::string(s.name);
-  return list;
-}
-
 const SolverEntry& find_solver(const std::string& name) {
-  for (const SolverEntry& s : kSolvers) {
-    if (name != s.name) continue;
-    if (s.solve == nullptr)
-      throw std::invalid_argument("--solver " + name + ": " + s.description +
-                                  " is not available yet (available: " +
-                                  available_solvers() + ")");
-    return s;
-  }
-  throw std::invalid_argument("--solver " + name + ": unknown solver (available: " +
-                              available_solvers() + ")");
-}
-
-/// Whether name is one of the items of a ", "-separated list.
-bool is_listed(const std::string& name, const std::string& list) {
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t end = list.find(", ", start);
-    if (list.compare(start, end == std::string::npos ? std::string::npos : end - start,
-                     name) == 0)
-      return true;
-    if (end == std::string::npos) return false;
-    start = end + 2;
-  }
+  const SolverEntry* s = find_solver_entry(name);
+  if (s == nullptr)
+    throw std::invalid_argument("--solver " + name + ": unknown solver (available: " +
+                                available_solvers() + ")");
+  if (s->solve == nullptr)
+    throw std::invalid_argument("--solver " + name + ": " + s->description +
+                                " is not available yet (available: " + available_solvers() +
+                                ")");
+  return *s;
 }
 
 void write_stdout(const std::string& text) {
@@ -142,8 +58,11 @@ void run_solve(const SolveOptions& options) {
                                 " has no iteration limit");
   const Problem problem = read_problem_file(options.input);
 
+  SolveRequest request;
+  request.mode = options.mode;
+  request.max_iterations = options.max_iterations;
   SolverRun run;
-  entry.solve(problem, options, run);
+  entry.solve(problem, request, run);
   run.info.message = run.message.c_str();
   const std::string text =
       solution_to_json(problem, run.solution, run.info, entry.name, options.compact ? -1 : 2);

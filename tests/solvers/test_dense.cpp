@@ -19,48 +19,12 @@
 #include <Eigen/Geometry>
 
 #include "../../src/solvers/goldfarb_idnani.hpp"
+#include "counting_malloc.hpp"
 #include "random_problem.hpp"
 #include "zmpc/model/kkt.hpp"
 #include "zmpc/solvers/active_set.hpp"
 
-// ---- heap allocation counter (glibc: the executable's malloc interposes the libc one) ----
-#if defined(__SANITIZE_ADDRESS__)
-#define ZMPC_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
-#define ZMPC_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#if !defined(ZMPC_COUNT_ALLOCATIONS) && defined(__GLIBC__)
-#define ZMPC_COUNT_ALLOCATIONS 1
-#endif
-#if !defined(ZMPC_COUNT_ALLOCATIONS)
-#define ZMPC_COUNT_ALLOCATIONS 0
-#endif
-
-#if ZMPC_COUNT_ALLOCATIONS
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_realloc(p, size);
-}
-}
-#endif
+// Heap allocations are counted by tests/support/counting_malloc (malloc interposed).
 
 namespace zmpc {
 namespace {
@@ -500,7 +464,7 @@ TEST(DenseSolver, BadInputIsReportedNotThrown) {
 }
 
 TEST(DenseSolver, SolveAllocatesNothing) {
-#if ZMPC_COUNT_ALLOCATIONS
+#if ZMPC_COUNTING_MALLOC
   DenseSolver solver(75);
   RandomProblemOptions o;
   o.samples = 75;
@@ -508,19 +472,18 @@ TEST(DenseSolver, SolveAllocatesNothing) {
   o.push = 0.3;
   const Problem first = random_problem(1, o), second = random_problem(2, o);
   ASSERT_EQ(solver.solve(first), SolveStatus::solved);  // sizes the Solution for N = 75
-  g_allocations = 0;
-  g_counting = true;
+  test::start_counting_malloc();
   const SolveStatus status = solver.solve(second);
-  g_counting = false;
+  const long allocations = test::stop_counting_malloc();
   ASSERT_EQ(status, SolveStatus::solved);
   ASSERT_GT(solver.info().active_set_size, 0);
-  EXPECT_EQ(g_allocations.load(), 0);
-  // The counter works: an allocation is seen.
-  g_counting = true;
-  std::vector<double>* v = new std::vector<double>(10);
-  g_counting = false;
-  delete v;
-  EXPECT_GE(g_allocations.load(), 1);
+  EXPECT_EQ(allocations, 0);
+  // The counter works: a direct malloc is seen (volatile: the call is not elided).
+  test::start_counting_malloc();
+  void* volatile block = std::malloc(64);
+  const long seen = test::stop_counting_malloc();
+  std::free(block);
+  EXPECT_EQ(seen, 1);
 #else
   GTEST_SKIP() << "allocation counting needs glibc without sanitizers";
 #endif

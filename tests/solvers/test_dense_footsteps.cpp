@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <limits>
 #include <string>
@@ -15,48 +16,12 @@
 #include <atomic>
 #include <vector>
 
+#include "counting_malloc.hpp"
 #include "random_problem.hpp"
 #include "zmpc/model/kkt.hpp"
 #include "zmpc/solvers/dense.hpp"
 
-// ---- heap allocation counter (as in test_dense.cpp: glibc, no sanitizers) ----
-#if defined(__SANITIZE_ADDRESS__)
-#define ZMPC_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
-#define ZMPC_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#if !defined(ZMPC_COUNT_ALLOCATIONS) && defined(__GLIBC__)
-#define ZMPC_COUNT_ALLOCATIONS 1
-#endif
-#if !defined(ZMPC_COUNT_ALLOCATIONS)
-#define ZMPC_COUNT_ALLOCATIONS 0
-#endif
-
-#if ZMPC_COUNT_ALLOCATIONS
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  return __libc_realloc(p, size);
-}
-}
-#endif
+// Heap allocations are counted by tests/support/counting_malloc (malloc interposed).
 
 namespace zmpc {
 namespace {
@@ -373,21 +338,21 @@ TEST(DenseFootsteps, CapacityAndArguments) {
 }
 
 TEST(DenseFootsteps, SolveAllocatesNothing) {
-#if ZMPC_COUNT_ALLOCATIONS
+#if ZMPC_COUNTING_MALLOC
   DenseSolver solver(75, {}, 3);
   const Problem first = footstep_problem(1, 75, 3, 1.0), second = footstep_problem(2, 75, 3, 1.0);
   ASSERT_EQ(solver.solve(first), SolveStatus::solved);  // sizes the Solution
-  g_allocations = 0;
-  g_counting = true;
+  test::start_counting_malloc();
   const SolveStatus status = solver.solve(second);
-  g_counting = false;
+  const long allocations = test::stop_counting_malloc();
   ASSERT_EQ(status, SolveStatus::solved);
-  EXPECT_EQ(g_allocations.load(), 0);
-  g_counting = true;
-  std::vector<double>* v = new std::vector<double>(10);
-  g_counting = false;
-  delete v;
-  EXPECT_GE(g_allocations.load(), 1);
+  EXPECT_EQ(allocations, 0);
+  // The counter works: a direct malloc is seen (volatile: the call is not elided).
+  test::start_counting_malloc();
+  void* volatile block = std::malloc(64);
+  const long seen = test::stop_counting_malloc();
+  std::free(block);
+  EXPECT_EQ(seen, 1);
 #else
   GTEST_SKIP() << "allocation counting needs glibc without sanitizers";
 #endif

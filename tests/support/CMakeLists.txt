@@ -7,3 +7,8 @@ target_link_libraries(zmpc_test_support PUBLIC zmpc::zmpc GTest::gtest PRIVATE z
 add_library(zmpc_counting_new OBJECT counting_new.cpp)
 target_include_directories(zmpc_counting_new PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zmpc_counting_new PRIVATE zmpc_warnings)
+# The counting malloc (counting_malloc.hpp): likewise an object library, since it interposes
+# malloc, calloc and realloc for the whole executable.
+add_library(zmpc_counting_malloc OBJECT counting_malloc.cpp)
+target_include_directories(zmpc_counting_malloc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(zmpc_counting_malloc PRIVATE zmpc_warnings)

@@ -142,14 +142,22 @@ void bind_bench(py::module_& parent) {
                         "The closed-loop straight walk a QP sequence comes from "
                         "(WalkSetup(**fields); preview and control_period in ticks).")
       .def(py::init(&from_kwargs<WalkSetup>))
-      .def_readwrite("scenario", &WalkSetup::scenario)
-      .def_readwrite("samples", &WalkSetup::samples)
-      .def_readwrite("preview", &WalkSetup::preview)
-      .def_readwrite("control_period", &WalkSetup::control_period)
-      .def_readwrite("grid", &WalkSetup::grid)
-      .def_readwrite("varying_height", &WalkSetup::varying_height)
-      .def_readwrite("steps", &WalkSetup::steps)
-      .def_readwrite("weights", &WalkSetup::weights)
+      .def_property("scenario", field_get(&WalkSetup::scenario),
+                    field_set(&WalkSetup::scenario, "WalkSetup.scenario"))
+      .def_property("samples", field_get(&WalkSetup::samples),
+                    field_set(&WalkSetup::samples, "WalkSetup.samples"))
+      .def_property("preview", field_get(&WalkSetup::preview),
+                    field_set(&WalkSetup::preview, "WalkSetup.preview"))
+      .def_property("control_period", field_get(&WalkSetup::control_period),
+                    field_set(&WalkSetup::control_period, "WalkSetup.control_period"))
+      .def_property("grid", field_get(&WalkSetup::grid),
+                    field_set(&WalkSetup::grid, "WalkSetup.grid"))
+      .def_property("varying_height", field_get(&WalkSetup::varying_height),
+                    field_set(&WalkSetup::varying_height, "WalkSetup.varying_height"))
+      .def_property("steps", field_get(&WalkSetup::steps),
+                    field_set(&WalkSetup::steps, "WalkSetup.steps"))
+      .def_property("weights", field_get(&WalkSetup::weights),
+                    field_set(&WalkSetup::weights, "WalkSetup.weights"))
       .def("validate", &WalkSetup::validate)
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"scenario", "samples", "preview", "control_period", "grid",
@@ -226,10 +234,14 @@ void bind_bench(py::module_& parent) {
                          "Options of run_sequence (RunOptions(**fields)); progress is given to "
                          "run_sequence itself.")
       .def(py::init(&from_kwargs<RunOptions>))
-      .def_readwrite("repeats", &RunOptions::repeats)
-      .def_readwrite("cubic_full_samples", &RunOptions::cubic_full_samples)
-      .def_readwrite("cubic_min_qps", &RunOptions::cubic_min_qps)
-      .def_readwrite("cubic_capped_repeats", &RunOptions::cubic_capped_repeats)
+      .def_property("repeats", field_get(&RunOptions::repeats),
+                    field_set(&RunOptions::repeats, "RunOptions.repeats"))
+      .def_property("cubic_full_samples", field_get(&RunOptions::cubic_full_samples),
+                    field_set(&RunOptions::cubic_full_samples, "RunOptions.cubic_full_samples"))
+      .def_property("cubic_min_qps", field_get(&RunOptions::cubic_min_qps),
+                    field_set(&RunOptions::cubic_min_qps, "RunOptions.cubic_min_qps"))
+      .def_property("cubic_capped_repeats", field_get(&RunOptions::cubic_capped_repeats),
+                    field_set(&RunOptions::cubic_capped_repeats, "RunOptions.cubic_capped_repeats"))
       .def("validate", &RunOptions::validate);
   m.def(
       "_run_sequence",
@@ -249,12 +261,18 @@ void bind_bench(py::module_& parent) {
   py::class_<BenchOptions>(m, "BenchOptions",
                            "Options of run_bench, as `zmpc bench`'s (BenchOptions(**fields)).")
       .def(py::init(&from_kwargs<BenchOptions>))
-      .def_readwrite("quick", &BenchOptions::quick)
-      .def_readwrite("repeats", &BenchOptions::repeats)
-      .def_readwrite("sizes", &BenchOptions::sizes)
-      .def_readwrite("solvers", &BenchOptions::solvers)
-      .def_readwrite("steps", &BenchOptions::steps)
-      .def_readwrite("scenarios", &BenchOptions::scenarios)
+      .def_property("quick", field_get(&BenchOptions::quick),
+                    field_set(&BenchOptions::quick, "BenchOptions.quick"))
+      .def_property("repeats", field_get(&BenchOptions::repeats),
+                    field_set(&BenchOptions::repeats, "BenchOptions.repeats"))
+      .def_property("sizes", field_get(&BenchOptions::sizes),
+                    field_set(&BenchOptions::sizes, "BenchOptions.sizes"))
+      .def_property("solvers", field_get(&BenchOptions::solvers),
+                    field_set(&BenchOptions::solvers, "BenchOptions.solvers"))
+      .def_property("steps", field_get(&BenchOptions::steps),
+                    field_set(&BenchOptions::steps, "BenchOptions.steps"))
+      .def_property("scenarios", field_get(&BenchOptions::scenarios),
+                    field_set(&BenchOptions::scenarios, "BenchOptions.scenarios"))
       .def("validate", &BenchOptions::validate)
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"quick", "repeats", "sizes", "solvers", "steps", "scenarios"});

@@ -9,7 +9,9 @@
 // std::invalid_argument from the library becomes ValueError with the library's message.
 
 #include <cstring>
+#include <limits>
 #include <string>
+#include <type_traits>
 
 #include <Eigen/Core>
 #include <pybind11/eigen.h>
@@ -46,6 +48,19 @@ inline std::string shape_string(const py::array& a) {
 }
 
 inline InArray to_array(const py::handle& h, const char* field) {
+  // Only booleans, integers and reals: numpy would turn None into NaN and drop the
+  // imaginary part of complex numbers without a word.
+  py::object raw;
+  try {
+    raw = py::module_::import("numpy").attr("asarray")(h);
+  } catch (py::error_already_set& e) {  // e.g. a ragged list
+    throw py::value_error(std::string(field) + ": expected an array of numbers (" +
+                          std::string(py::str(e.value())) + ")");
+  }
+  const std::string kind = py::str(raw.attr("dtype").attr("kind"));
+  if (kind == "O" || kind == "c" || kind == "V" || kind == "M" || kind == "m")
+    throw py::type_error(std::string(field) + ": expected an array of numbers, got dtype " +
+                         std::string(py::str(raw.attr("dtype"))));
   try {
     return py::cast<InArray>(h);
   } catch (const py::cast_error&) {
@@ -86,6 +101,153 @@ inline py::array_t<double> vector_to_numpy(const double* data, std::size_t n) {
   py::array_t<double> out(static_cast<py::ssize_t>(n));
   if (n > 0) std::memcpy(out.mutable_data(), data, sizeof(double) * n);
   return out;
+}
+
+/// The most samples a Python-side object may be sized for (ProblemLimits::max_samples), so
+/// that a huge N is a ValueError, not a giant allocation.
+inline constexpr long long kMaxSamples = 100000;
+/// The documented maximum for the dense solver (4 (2N)^2 doubles: 490 MiB at N = 2000;
+/// docs/robustness.md, Sec. 1).
+inline constexpr long long kMaxDenseSamples = 2000;
+
+/// repr() of a Python value for a message, one line and at most about 60 characters.
+inline std::string value_string(const py::handle& v) {
+  std::string s;
+  try {
+    s = py::repr(v);
+  } catch (py::error_already_set&) {
+    s = "<" + std::string(py::str(py::type::handle_of(v).attr("__name__"))) + ">";
+  }
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+inline std::string type_name(const py::handle& v) {
+  return py::str(py::type::handle_of(v).attr("__name__"));
+}
+
+/// A Python integer (int, numpy integer: anything with __index__, not bool or float) in
+/// [lo, hi]; TypeError or ValueError with one line naming the field and the value.
+inline long long to_integer(const py::handle& v, const char* field, long long lo,
+                            long long hi) {
+  if (PyBool_Check(v.ptr()) || PyFloat_Check(v.ptr()) || !PyIndex_Check(v.ptr()))
+    throw py::type_error(std::string(field) + " = " + value_string(v) +
+                         ": expected an integer, got " + type_name(v));
+  py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
+  if (!index) throw py::error_already_set();
+  int overflow = 0;
+  const long long x = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (x == -1 && PyErr_Occurred()) throw py::error_already_set();
+  if (overflow != 0 || x < lo || x > hi)
+    throw py::value_error(std::string(field) + " = " + value_string(v) + ": must be in [" +
+                          std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
+
+/// A Python real number (int, float, numpy scalar; not bool, str or complex): NaN and
+/// infinities pass (the library's checks name them where they are not allowed).
+inline double to_real(const py::handle& v, const char* field) {
+  const bool number = PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr()) ||
+                      (PyNumber_Check(v.ptr()) && !PyComplex_Check(v.ptr()) &&
+                       py::hasattr(v, "__float__") &&
+                       !py::isinstance(v, py::module_::import("numpy").attr("complexfloating")));
+  if (!number || PyBool_Check(v.ptr()))
+    throw py::type_error(std::string(field) + " = " + value_string(v) +
+                         ": expected a real number, got " + type_name(v));
+  const double x = PyFloat_AsDouble(v.ptr());
+  if (x == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::value_error(std::string(field) + " = " + value_string(v) +
+                          ": not representable as a float");
+  }
+  return x;
+}
+
+/// Fixed-size column vectors of doubles (Vector2, Vector3, ...).
+template <class T>
+struct FixedVector : std::false_type {};
+template <int N, int Options, int MaxRows, int MaxCols>
+struct FixedVector<Eigen::Matrix<double, N, 1, Options, MaxRows, MaxCols>>
+    : std::bool_constant<(N > 0)> {
+  static constexpr int size = N;
+};
+
+/// Converts a value assigned to a field (attribute setters, keyword arguments) with one-line
+/// TypeError / ValueError messages naming "Class.field" and the value, where pybind11's own
+/// would list every overload over several lines.
+template <class D>
+D field_value(const py::handle& v, const char* field) {
+  if constexpr (std::is_same_v<D, bool>) {
+    if (!PyBool_Check(v.ptr()) &&
+        !py::isinstance(v, py::module_::import("numpy").attr("bool_")))
+      throw py::type_error(std::string(field) + " = " + value_string(v) +
+                           ": expected True or False, got " + type_name(v));
+    return PyObject_IsTrue(v.ptr()) == 1;
+  } else if constexpr (std::is_integral_v<D>) {
+    return static_cast<D>(to_integer(v, field, std::numeric_limits<D>::min(),
+                                     std::numeric_limits<D>::max()));
+  } else if constexpr (std::is_floating_point_v<D>) {
+    return static_cast<D>(to_real(v, field));
+  } else if constexpr (FixedVector<D>::value) {
+    constexpr int n = FixedVector<D>::size;
+    if (PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr()))
+      throw py::type_error(std::string(field) + " = " + value_string(v) + ": expected " +
+                           std::to_string(n) + " numbers, got " + type_name(v));
+    InArray a;
+    try {
+      a = py::cast<InArray>(v);
+    } catch (const py::cast_error&) {
+      throw py::type_error(std::string(field) + " = " + value_string(v) + ": expected " +
+                           std::to_string(n) + " numbers, got " + type_name(v));
+    } catch (py::error_already_set&) {
+      throw py::type_error(std::string(field) + " = " + value_string(v) + ": expected " +
+                           std::to_string(n) + " numbers");
+    }
+    if (a.ndim() != 1 || a.shape(0) != n)
+      throw py::value_error(std::string(field) + " = " + value_string(v) +
+                            ": expected an array of shape (" + std::to_string(n) +
+                            ",), got shape " + shape_string(a));
+    D out;
+    for (int i = 0; i < n; ++i) out(i) = a.data()[i];
+    return out;
+  } else {
+    try {
+      if (v.is_none()) throw py::cast_error("None");  // else a reference_cast_error
+      return py::cast<D>(v);
+    } catch (const py::cast_error&) {
+      throw py::type_error(std::string(field) + " = " + value_string(v) +
+                           ": wrong type " + type_name(v));
+    }
+  }
+}
+
+/// A file name from a str, bytes or os.PathLike: TypeError for anything else, ValueError
+/// for an embedded NUL (which would silently cut the name short).
+inline std::string path_string(const py::handle& v, const char* field) {
+  const py::module_ os = py::module_::import("os");
+  if (!py::isinstance<py::str>(v) && !py::isinstance<py::bytes>(v) &&
+      !py::isinstance(v, os.attr("PathLike")))
+    throw py::type_error(std::string(field) + " = " + value_string(v) +
+                         ": expected a str or os.PathLike, got " + type_name(v));
+  const std::string s = py::str(os.attr("fsdecode")(v));
+  if (s.find('\0') != std::string::npos)
+    throw py::value_error(std::string(field) + " = " + value_string(v) +
+                          ": contains a NUL character");
+  return s;
+}
+
+/// The getter and setter of a read-write property of a struct member, in place of
+/// def_readwrite: the getter returns a reference (with def_property's reference_internal,
+/// arrays stay views as before), the setter converts with field_value's messages.
+template <class C, class D>
+auto field_get(D C::*pm) {
+  return [pm](const C& self) -> const D& { return self.*pm; };
+}
+template <class C, class D>
+auto field_set(D C::*pm, const char* label) {
+  return [pm, label](C& self, const py::handle& v) { self.*pm = field_value<D>(v, label); };
 }
 
 /// Sets attributes of `self` from keyword arguments; an unknown name raises TypeError, as

@@ -29,26 +29,55 @@ void bind_interior_point(py::module_& m) {
       .def_static("tight", &Settings::tight)
       .def_static("fast", &Settings::fast)
       .def_static("paper_barrier", &Settings::paper_barrier)
-      .def_readwrite("method", &Settings::method)
-      .def_readwrite("max_iterations", &Settings::max_iterations)
-      .def_readwrite("stationarity_tolerance", &Settings::stationarity_tolerance)
-      .def_readwrite("dynamics_tolerance", &Settings::dynamics_tolerance)
-      .def_readwrite("complementarity_tolerance", &Settings::complementarity_tolerance)
-      .def_readwrite("bound_tolerance", &Settings::bound_tolerance)
-      .def_readwrite("step_fraction", &Settings::step_fraction)
-      .def_readwrite("initial_complementarity", &Settings::initial_complementarity)
-      .def_readwrite("barrier_initial", &Settings::barrier_initial)
-      .def_readwrite("barrier_decrease", &Settings::barrier_decrease)
-      .def_readwrite("centering_tolerance", &Settings::centering_tolerance)
-      .def_readwrite("barrier_final", &Settings::barrier_final)
-      .def_readwrite("armijo", &Settings::armijo)
-      .def_readwrite("backtracking", &Settings::backtracking)
-      .def_readwrite("max_backtracking", &Settings::max_backtracking)
-      .def_readwrite("warm_start_margin", &Settings::warm_start_margin)
-      .def_readwrite("warm_start_complementarity", &Settings::warm_start_complementarity)
-      .def_readwrite("check_kkt", &Settings::check_kkt)
-      .def_readwrite("kkt_tolerance", &Settings::kkt_tolerance)
-      .def_readwrite("regularization", &Settings::regularization)
+      .def_property("method", field_get(&Settings::method),
+                    field_set(&Settings::method, "InteriorPointSettings.method"))
+      .def_property("max_iterations", field_get(&Settings::max_iterations),
+                    field_set(&Settings::max_iterations, "InteriorPointSettings.max_iterations"))
+      .def_property("stationarity_tolerance", field_get(&Settings::stationarity_tolerance),
+                    field_set(&Settings::stationarity_tolerance,
+                              "InteriorPointSettings.stationarity_tolerance"))
+      .def_property(
+          "dynamics_tolerance", field_get(&Settings::dynamics_tolerance),
+          field_set(&Settings::dynamics_tolerance, "InteriorPointSettings.dynamics_tolerance"))
+      .def_property("complementarity_tolerance", field_get(&Settings::complementarity_tolerance),
+                    field_set(&Settings::complementarity_tolerance,
+                              "InteriorPointSettings.complementarity_tolerance"))
+      .def_property("bound_tolerance", field_get(&Settings::bound_tolerance),
+                    field_set(&Settings::bound_tolerance, "InteriorPointSettings.bound_tolerance"))
+      .def_property("step_fraction", field_get(&Settings::step_fraction),
+                    field_set(&Settings::step_fraction, "InteriorPointSettings.step_fraction"))
+      .def_property("initial_complementarity", field_get(&Settings::initial_complementarity),
+                    field_set(&Settings::initial_complementarity,
+                              "InteriorPointSettings.initial_complementarity"))
+      .def_property("barrier_initial", field_get(&Settings::barrier_initial),
+                    field_set(&Settings::barrier_initial, "InteriorPointSettings.barrier_initial"))
+      .def_property(
+          "barrier_decrease", field_get(&Settings::barrier_decrease),
+          field_set(&Settings::barrier_decrease, "InteriorPointSettings.barrier_decrease"))
+      .def_property(
+          "centering_tolerance", field_get(&Settings::centering_tolerance),
+          field_set(&Settings::centering_tolerance, "InteriorPointSettings.centering_tolerance"))
+      .def_property("barrier_final", field_get(&Settings::barrier_final),
+                    field_set(&Settings::barrier_final, "InteriorPointSettings.barrier_final"))
+      .def_property("armijo", field_get(&Settings::armijo),
+                    field_set(&Settings::armijo, "InteriorPointSettings.armijo"))
+      .def_property("backtracking", field_get(&Settings::backtracking),
+                    field_set(&Settings::backtracking, "InteriorPointSettings.backtracking"))
+      .def_property(
+          "max_backtracking", field_get(&Settings::max_backtracking),
+          field_set(&Settings::max_backtracking, "InteriorPointSettings.max_backtracking"))
+      .def_property(
+          "warm_start_margin", field_get(&Settings::warm_start_margin),
+          field_set(&Settings::warm_start_margin, "InteriorPointSettings.warm_start_margin"))
+      .def_property("warm_start_complementarity", field_get(&Settings::warm_start_complementarity),
+                    field_set(&Settings::warm_start_complementarity,
+                              "InteriorPointSettings.warm_start_complementarity"))
+      .def_property("check_kkt", field_get(&Settings::check_kkt),
+                    field_set(&Settings::check_kkt, "InteriorPointSettings.check_kkt"))
+      .def_property("kkt_tolerance", field_get(&Settings::kkt_tolerance),
+                    field_set(&Settings::kkt_tolerance, "InteriorPointSettings.kkt_tolerance"))
+      .def_property("regularization", field_get(&Settings::regularization),
+                    field_set(&Settings::regularization, "InteriorPointSettings.regularization"))
       .def("validate", &Settings::validate, "Raises ValueError naming the field and its value.")
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"method", "max_iterations", "stationarity_tolerance",
@@ -68,27 +97,35 @@ sample k, e.g. the previous step's, shifted). Both return a SolveStatus and rele
 GIL. active_set is the solver's guess of the active bounds (to hot-start
 ActiveSetSolver); info.iterations counts Newton steps.)doc");
   solver
-      .def(py::init([](int max_samples, const Settings& s, int max_footsteps) {
-             return new Solver(max_samples, s, max_footsteps);
+      .def(py::init([](const py::object& max_samples, const py::object& settings_obj,
+                       const py::object& max_footsteps) {
+             return new Solver(
+                 static_cast<int>(to_integer(max_samples, "max_samples", 1, kMaxSamples)),
+                 field_value<Settings>(settings_obj, "settings"),
+                 static_cast<int>(
+                     to_integer(max_footsteps, "max_footsteps", 0, kMaxInteriorPointFootsteps)));
            }),
-           py::arg("max_samples"), py::arg("settings") = Settings{},
-           py::arg("max_footsteps") = 4)
+           py::arg("max_samples").none(true), py::arg("settings").none(true) = Settings{},
+           py::arg("max_footsteps").none(true) = 4)
       .def(
           "solve",
-          [](Solver& s, Problem problem) {
+          [](Solver& s, const py::object& problem_obj) {
+            const Problem problem = field_value<Problem>(problem_obj, "problem");
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(s.mutex);
             return s.solver.solve(problem);
           },
-          py::arg("problem"), "Cold start; returns the SolveStatus.")
+          py::arg("problem").none(true), "Cold start; returns the SolveStatus.")
       .def(
           "solve",
-          [](Solver& s, Problem problem, Solution guess) {
+          [](Solver& s, const py::object& problem_obj, const py::object& guess_obj) {
+            const Problem problem = field_value<Problem>(problem_obj, "problem");
+            const Solution guess = field_value<Solution>(guess_obj, "guess");
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(s.mutex);
             return s.solver.solve(problem, guess);
           },
-          py::arg("problem"), py::arg("guess"),
+          py::arg("problem").none(true), py::arg("guess").none(true),
           "Warm start from a guessed Solution; returns the SolveStatus.")
       .def_property_readonly("final_barrier",
                              [](Solver& s) {

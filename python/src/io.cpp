@@ -1,17 +1,14 @@
 // Python bindings of the io layer: the JSON problem and solution of `zmpc solve`
 // (include/zmpc/io/problem_json.hpp, docs/io.md), and the entry point that mirrors the CLI,
-// which solves exactly as apps/zmpc/solve_command.cpp does (docs/python.md).
+// which solves with the same solver table as apps/zmpc/solve_command.cpp
+// (include/zmpc/io/solve.hpp; docs/python.md).
 
-#include <algorithm>
+#include <limits>
 #include <string>
 
 #include "solvers.hpp"
 #include "zmpc/io/problem_json.hpp"
-#include "zmpc/solvers/active_set.hpp"
-#include "zmpc/solvers/dense.hpp"
-#if ZMPC_PYTHON_HAVE_INTERIOR_POINT
-#include "zmpc/solvers/interior_point.hpp"
-#endif
+#include "zmpc/io/solve.hpp"
 
 namespace zmpc::python {
 namespace {
@@ -46,112 +43,22 @@ bool is_path(const py::handle& obj) {
 Problem problem_of(const py::handle& obj) {
   if (py::isinstance<Problem>(obj)) return obj.cast<Problem>();
   if (is_path(obj))
-    return read_problem_file(py::str(py::module_::import("os").attr("fspath")(obj)));
+    return read_problem_file(path_string(obj, "problem"));
   const std::string text = json_text(obj, "problem");
   py::gil_scoped_release release;
   return problem_from_json(text);
 }
 
-// The solvers of zmpc.solve(), one line each as in the CLI's table (solve_command.cpp).
-struct SolveOptions {
-  std::string mode;         // empty: the solver's default
-  int max_iterations = 0;   // 0: the solver's default
-};
-
-struct SolverRun {
-  Solution solution;
-  SolveInfo info;
-  std::string message;
-};
-
-template <class S>
-void take(const S& solver, SolverRun& run) {
-  run.solution = solver.solution();
-  run.info = solver.info();
-  run.message = run.info.message != nullptr ? run.info.message : "";
-}
-
-void run_active_set(const Problem& problem, const SolveOptions& options, SolverRun& run) {
-  ActiveSetSettings settings;  // defaults, cold start, as `zmpc solve`
-  if (options.mode == "approximate") settings.mode = ActiveSetSettings::Mode::approximate;
-  if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
-  ActiveSetSolver solver(problem.size(), settings,
-                         std::min(problem.footstep_count(), kMaxActiveSetFootsteps));
-  solver.solve(problem);
-  take(solver, run);
-}
-
-void run_dense(const Problem& problem, const SolveOptions&, SolverRun& run) {
-  DenseSolver solver(problem.size());
-  solver.solve(problem);
-  take(solver, run);
-}
-
-#if ZMPC_PYTHON_HAVE_INTERIOR_POINT
-void run_interior_point(const Problem& problem, const SolveOptions& options, SolverRun& run) {
-  InteriorPointSettings settings;  // defaults (primal-dual, tight), cold start
-  if (options.mode == "barrier") settings.method = InteriorPointSettings::Method::barrier;
-  if (options.max_iterations > 0) settings.max_iterations = options.max_iterations;
-  InteriorPointSolver solver(problem.size(), settings,
-                             std::min(problem.footstep_count(), kMaxActiveSetFootsteps));
-  solver.solve(problem);
-  take(solver, run);
-}
-#endif
-
-using SolveFunction = void (*)(const Problem&, const SolveOptions&, SolverRun&);
-
-struct SolverEntry {
-  const char* name;
-  const char* description;
-  SolveFunction solve;       // nullptr: named but not available
-  const char* modes;         // ", "-separated, the default first; nullptr: none
-  bool takes_max_iterations;
-};
-
-// The table of apps/zmpc/solve_command.cpp, entry for entry: keep them identical.
-constexpr SolverEntry kSolvers[] = {
-    {"as", "exact primal active set (ActiveSetSolver), the default", run_active_set,
-     "exact, approximate", true},
-#if ZMPC_PYTHON_HAVE_INTERIOR_POINT
-    {"ip", "interior point (InteriorPointSolver)", run_interior_point, "primal-dual, barrier",
-     true},
-#else
-    {"ip", "interior point", nullptr, nullptr, true},
-#endif
-    {"dense", "dense condensed formulation, Goldfarb-Idnani (the paper's baseline)", run_dense,
-     nullptr, false},
-};
-
-std::string available_solvers() {
-  std::string list;
-  for (const SolverEntry& s : kSolvers)
-    if (s.solve != nullptr) list += (list.empty() ? "" : ", ") + std::string(s.name);
-  return list;
-}
-
+/// The entry of the shared solver table (src/io/solve.cpp, as `zmpc solve`).
 const SolverEntry& find_solver(const std::string& name) {
-  for (const SolverEntry& s : kSolvers) {
-    if (name != s.name) continue;
-    if (s.solve == nullptr)
-      throw py::value_error("solver='" + name + "': " + s.description +
-                            " is not available yet (available: " + available_solvers() + ")");
-    return s;
-  }
-  throw py::value_error("solver='" + name + "': unknown solver (available: " +
-                        available_solvers() + ")");
-}
-
-bool is_listed(const std::string& name, const std::string& list) {
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t end = list.find(", ", start);
-    if (list.compare(start, end == std::string::npos ? std::string::npos : end - start,
-                     name) == 0)
-      return true;
-    if (end == std::string::npos) return false;
-    start = end + 2;
-  }
+  const SolverEntry* s = find_solver_entry(name);
+  if (s == nullptr)
+    throw py::value_error("solver='" + name + "': unknown solver (available: " +
+                          available_solvers() + ")");
+  if (s->solve == nullptr)
+    throw py::value_error("solver='" + name + "': " + s->description +
+                          " is not available yet (available: " + available_solvers() + ")");
+  return *s;
 }
 
 /// The text `zmpc solve` would print for this problem and these options.
@@ -159,8 +66,13 @@ std::string solve_json(const py::object& problem_obj, const std::string& solver,
                        const py::object& mode_obj, const py::object& max_iterations_obj,
                        int indent) {
   const SolverEntry& entry = find_solver(solver);
-  SolveOptions options;
-  if (!mode_obj.is_none()) options.mode = mode_obj.cast<std::string>();
+  SolveRequest options;
+  if (!mode_obj.is_none()) {
+    if (!py::isinstance<py::str>(mode_obj))
+      throw py::type_error("mode = " + value_string(mode_obj) + ": expected a str or None, got " +
+                           type_name(mode_obj));
+    options.mode = mode_obj.cast<std::string>();
+  }
   if (!options.mode.empty()) {
     if (entry.modes == nullptr)
       throw py::value_error("mode='" + options.mode + "': solver '" + entry.name +
@@ -170,10 +82,12 @@ std::string solve_json(const py::object& problem_obj, const std::string& solver,
                             entry.name + "' (available: " + entry.modes + ")");
   }
   if (!max_iterations_obj.is_none()) {
-    options.max_iterations = max_iterations_obj.cast<int>();
-    if (options.max_iterations < 1)
-      throw py::value_error("max_iterations = " + std::to_string(options.max_iterations) +
-                            ": must be at least 1");
+    // The range of `zmpc solve --max-iterations`.
+    const long long n = to_integer(max_iterations_obj, "max_iterations",
+                                   std::numeric_limits<int>::min(), 1000000000);
+    if (n < 1)
+      throw py::value_error("max_iterations = " + std::to_string(n) + ": must be at least 1");
+    options.max_iterations = static_cast<int>(n);
     if (!entry.takes_max_iterations)
       throw py::value_error("max_iterations: solver '" + std::string(entry.name) +
                             "' has no iteration limit");
@@ -209,7 +123,7 @@ void bind_io(py::module_& m) {
   m.def(
       "read_problem_file",
       [](const py::object& path, const ProblemLimits& limits) {
-        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        const std::string p = path_string(path, "path");
         py::gil_scoped_release release;
         return read_problem_file(p, limits);
       },
@@ -248,7 +162,7 @@ void bind_io(py::module_& m) {
       .def_static(
           "read",
           [](const py::object& path, const ProblemLimits& limits) {
-            const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+            const std::string p = path_string(path, "path");
             py::gil_scoped_release release;
             return read_problem_file(p, limits);
           },

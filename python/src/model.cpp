@@ -147,6 +147,9 @@ Problem make_problem(const py::object& T, const py::object& h, const py::object&
     throw py::value_error("cannot tell the number of samples N: give at least one of T, h, "
                           "theta as an (N,) array or one of zmp_ref, zmp_min, zmp_max as an "
                           "(N, 2) array");
+  if (n > kMaxSamples)
+    throw py::value_error(std::string(n_from) + ": " + std::to_string(n) +
+                          " samples: more than max_samples = " + std::to_string(kMaxSamples));
   Problem p;
   p.weights = weights;
   p.initial = initial;
@@ -224,15 +227,20 @@ void bind_model(py::module_& m) {
                       "The weights of the objective, eq. (2.1): zmp, velocity, acceleration, "
                       "jerk.\n\nWeights(zmp=2000, velocity=150, acceleration=0.02, jerk=1).")
       .def(py::init([](const py::kwargs& kw) {
-             auto w = py::cast(Weights{});
-             set_from_kwargs(w, kw);
-             return w.cast<Weights>();
-           }))
-      .def_readwrite("zmp", &Weights::zmp, "w_zmp > 0, on |z - zref|^2")
-      .def_readwrite("velocity", &Weights::velocity, "w_velocity > 0, on |cdot|^2")
-      .def_readwrite("acceleration", &Weights::acceleration,
-                     "w_acceleration >= 0, on |cddot|^2 (0: the solvers regularise)")
-      .def_readwrite("jerk", &Weights::jerk, "w_jerk > 0, on |u|^2")
+        auto w = py::cast(Weights{});
+        set_from_kwargs(w, kw);
+        return w.cast<Weights>();
+      }))
+      .def_property("zmp", field_get(&Weights::zmp), field_set(&Weights::zmp, "Weights.zmp"),
+                    "w_zmp > 0, on |z - zref|^2")
+      .def_property("velocity", field_get(&Weights::velocity),
+                    field_set(&Weights::velocity, "Weights.velocity"),
+                    "w_velocity > 0, on |cdot|^2")
+      .def_property("acceleration", field_get(&Weights::acceleration),
+                    field_set(&Weights::acceleration, "Weights.acceleration"),
+                    "w_acceleration >= 0, on |cddot|^2 (0: the solvers regularise)")
+      .def_property("jerk", field_get(&Weights::jerk), field_set(&Weights::jerk, "Weights.jerk"),
+                    "w_jerk > 0, on |u|^2")
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"zmp", "velocity", "acceleration", "jerk"});
       });
@@ -243,20 +251,25 @@ void bind_model(py::module_& m) {
       "\n\nInitialState(h=0, zmp=(0, 0), velocity=(0, 0), acceleration=(0, 0)); vectors are "
       "(2,) arrays (x, y).")
       .def(py::init([](const py::kwargs& kw) {
-             auto s = py::cast(InitialState{});
-             set_from_kwargs(s, kw);
-             return s.cast<InitialState>();
-           }))
+        auto s = py::cast(InitialState{});
+        set_from_kwargs(s, kw);
+        return s.cast<InitialState>();
+      }))
       .def_static("from_com", &InitialState::from_com, py::arg("h"), py::arg("com"),
                   py::arg("velocity"), py::arg("acceleration"),
                   "From the CoM position instead of the ZMP: z = c - h * cddot (eq. 1.1).")
-      .def_readwrite("h", &InitialState::h, "h_0 = c^z_0 / g [s^2]")
-      .def_readwrite("zmp", &InitialState::zmp, "z_0, (2,) [m]")
-      .def_readwrite("velocity", &InitialState::velocity, "cdot_0, (2,) [m/s]")
-      .def_readwrite("acceleration", &InitialState::acceleration, "cddot_0, (2,) [m/s^2]")
+      .def_property("h", field_get(&InitialState::h), field_set(&InitialState::h, "InitialState.h"),
+                    "h_0 = c^z_0 / g [s^2]")
+      .def_property("zmp", field_get(&InitialState::zmp),
+                    field_set(&InitialState::zmp, "InitialState.zmp"), "z_0, (2,) [m]")
+      .def_property("velocity", field_get(&InitialState::velocity),
+                    field_set(&InitialState::velocity, "InitialState.velocity"),
+                    "cdot_0, (2,) [m/s]")
+      .def_property("acceleration", field_get(&InitialState::acceleration),
+                    field_set(&InitialState::acceleration, "InitialState.acceleration"),
+                    "cddot_0, (2,) [m/s^2]")
       .def("com", &InitialState::com, "c_0 = z_0 + h_0 cddot_0, (2,)")
-      .def("stacked", &InitialState::stacked,
-           "The 6-vector (z_x, cd_x, cdd_x, z_y, cd_y, cdd_y).")
+      .def("stacked", &InitialState::stacked, "The 6-vector (z_x, cd_x, cdd_x, z_y, cd_y, cdd_y).")
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"h", "zmp", "velocity", "acceleration"});
       });
@@ -270,16 +283,21 @@ void bind_model(py::module_& m) {
       "\n\nFootstepVariable(weight=1000, theta=0, shift_min=(-0.1, -0.1), "
       "shift_max=(0.1, 0.1)).")
       .def(py::init([](const py::kwargs& kw) {
-             auto f = py::cast(FootstepVariable{});
-             set_from_kwargs(f, kw);
-             return f.cast<FootstepVariable>();
-           }))
-      .def_readwrite("weight", &FootstepVariable::weight, "mu > 0")
-      .def_readwrite("theta", &FootstepVariable::theta, "the footstep's angle [rad]")
-      .def_readwrite("shift_min", &FootstepVariable::shift_min,
-                     "(2,) lower bounds on s, own frame (-inf: unbounded) [m]")
-      .def_readwrite("shift_max", &FootstepVariable::shift_max,
-                     "(2,) upper bounds on s, own frame (+inf: unbounded) [m]")
+        auto f = py::cast(FootstepVariable{});
+        set_from_kwargs(f, kw);
+        return f.cast<FootstepVariable>();
+      }))
+      .def_property("weight", field_get(&FootstepVariable::weight),
+                    field_set(&FootstepVariable::weight, "FootstepVariable.weight"), "mu > 0")
+      .def_property("theta", field_get(&FootstepVariable::theta),
+                    field_set(&FootstepVariable::theta, "FootstepVariable.theta"),
+                    "the footstep's angle [rad]")
+      .def_property("shift_min", field_get(&FootstepVariable::shift_min),
+                    field_set(&FootstepVariable::shift_min, "FootstepVariable.shift_min"),
+                    "(2,) lower bounds on s, own frame (-inf: unbounded) [m]")
+      .def_property("shift_max", field_get(&FootstepVariable::shift_max),
+                    field_set(&FootstepVariable::shift_max, "FootstepVariable.shift_max"),
+                    "(2,) upper bounds on s, own frame (+inf: unbounded) [m]")
       .def("world_shift", &FootstepVariable::world_shift, py::arg("shift"),
            "R(theta) s, the world-frame displacement of the footstep, (2,)")
       .def("__repr__", [](py::handle self) {
@@ -289,14 +307,21 @@ void bind_model(py::module_& m) {
   py::class_<FootstepShare>(m, "FootstepShare",
                             "A footstep variable that moves a sample: index into "
                             "Problem.footsteps (-1: none) and its share in (0, 1].")
-      .def(py::init([](int index, double share) { return FootstepShare{index, share}; }),
+      .def(py::init([](int index, double share) {
+             return FootstepShare{index, share};
+           }),
            py::arg("index") = -1, py::arg("share") = 0.0)
-      .def_readwrite("index", &FootstepShare::index)
-      .def_readwrite("share", &FootstepShare::share)
-      .def("__eq__", [](const FootstepShare& a, const FootstepShare& b) {
-        return a.index == b.index && a.share == b.share;
-      })
-      .def("__repr__", [](py::handle self) { return repr_fields(self, {"index", "share"}); });
+      .def_property("index", field_get(&FootstepShare::index),
+                    field_set(&FootstepShare::index, "FootstepShare.index"))
+      .def_property("share", field_get(&FootstepShare::share),
+                    field_set(&FootstepShare::share, "FootstepShare.share"))
+      .def("__eq__",
+           [](const FootstepShare& a, const FootstepShare& b) {
+             return a.index == b.index && a.share == b.share;
+           })
+      .def("__repr__", [](py::handle self) {
+        return repr_fields(self, {"index", "share"});
+      });
 
   py::class_<PreviewSample>(
       m, "PreviewSample",
@@ -304,18 +329,25 @@ void bind_model(py::module_& m) {
       "zmp_ref, and the bounds zmp_min <= R(theta)^T z <= zmp_max ((2,) each; -inf/+inf: "
       "unbounded); footsteps: the 2 FootstepShare slots (index -1: unused).")
       .def(py::init([](const py::kwargs& kw) {
-             auto s = py::cast(PreviewSample{});
-             set_from_kwargs(s, kw);
-             return s.cast<PreviewSample>();
-           }))
-      .def_readwrite("T", &PreviewSample::T)
-      .def_readwrite("h", &PreviewSample::h)
-      .def_readwrite("theta", &PreviewSample::theta)
-      .def_readwrite("zmp_ref", &PreviewSample::zmp_ref)
-      .def_readwrite("zmp_min", &PreviewSample::zmp_min)
-      .def_readwrite("zmp_max", &PreviewSample::zmp_max)
-      .def_readwrite("footsteps", &PreviewSample::footsteps,
-                     "The 2 FootstepShare slots (a copy; assign a list of 2 to replace them).")
+        auto s = py::cast(PreviewSample{});
+        set_from_kwargs(s, kw);
+        return s.cast<PreviewSample>();
+      }))
+      .def_property("T", field_get(&PreviewSample::T),
+                    field_set(&PreviewSample::T, "PreviewSample.T"))
+      .def_property("h", field_get(&PreviewSample::h),
+                    field_set(&PreviewSample::h, "PreviewSample.h"))
+      .def_property("theta", field_get(&PreviewSample::theta),
+                    field_set(&PreviewSample::theta, "PreviewSample.theta"))
+      .def_property("zmp_ref", field_get(&PreviewSample::zmp_ref),
+                    field_set(&PreviewSample::zmp_ref, "PreviewSample.zmp_ref"))
+      .def_property("zmp_min", field_get(&PreviewSample::zmp_min),
+                    field_set(&PreviewSample::zmp_min, "PreviewSample.zmp_min"))
+      .def_property("zmp_max", field_get(&PreviewSample::zmp_max),
+                    field_set(&PreviewSample::zmp_max, "PreviewSample.zmp_max"))
+      .def_property("footsteps", field_get(&PreviewSample::footsteps),
+                    field_set(&PreviewSample::footsteps, "PreviewSample.footsteps"),
+                    "The 2 FootstepShare slots (a copy; assign a list of 2 to replace them).")
       .def("__repr__", [](py::handle self) {
         return repr_fields(self,
                            {"T", "h", "theta", "zmp_ref", "zmp_min", "zmp_max", "footsteps"});
@@ -324,19 +356,29 @@ void bind_model(py::module_& m) {
   py::class_<ProblemLimits>(m, "ProblemLimits",
                             "The limits that validate() enforces besides finiteness and signs.")
       .def(py::init([](const py::kwargs& kw) {
-             auto s = py::cast(ProblemLimits{});
-             set_from_kwargs(s, kw);
-             return s.cast<ProblemLimits>();
-           }))
-      .def_readwrite("max_samples", &ProblemLimits::max_samples)
-      .def_readwrite("max_footsteps", &ProblemLimits::max_footsteps)
-      .def_readwrite("min_T", &ProblemLimits::min_T)
-      .def_readwrite("max_T", &ProblemLimits::max_T)
-      .def_readwrite("min_h", &ProblemLimits::min_h)
-      .def_readwrite("max_h", &ProblemLimits::max_h)
-      .def_readwrite("min_relative_b1", &ProblemLimits::min_relative_b1)
-      .def_readwrite("max_abs_coordinate", &ProblemLimits::max_abs_coordinate)
-      .def_readwrite("max_weight", &ProblemLimits::max_weight);
+        auto s = py::cast(ProblemLimits{});
+        set_from_kwargs(s, kw);
+        return s.cast<ProblemLimits>();
+      }))
+      .def_property("max_samples", field_get(&ProblemLimits::max_samples),
+                    field_set(&ProblemLimits::max_samples, "ProblemLimits.max_samples"))
+      .def_property("max_footsteps", field_get(&ProblemLimits::max_footsteps),
+                    field_set(&ProblemLimits::max_footsteps, "ProblemLimits.max_footsteps"))
+      .def_property("min_T", field_get(&ProblemLimits::min_T),
+                    field_set(&ProblemLimits::min_T, "ProblemLimits.min_T"))
+      .def_property("max_T", field_get(&ProblemLimits::max_T),
+                    field_set(&ProblemLimits::max_T, "ProblemLimits.max_T"))
+      .def_property("min_h", field_get(&ProblemLimits::min_h),
+                    field_set(&ProblemLimits::min_h, "ProblemLimits.min_h"))
+      .def_property("max_h", field_get(&ProblemLimits::max_h),
+                    field_set(&ProblemLimits::max_h, "ProblemLimits.max_h"))
+      .def_property("min_relative_b1", field_get(&ProblemLimits::min_relative_b1),
+                    field_set(&ProblemLimits::min_relative_b1, "ProblemLimits.min_relative_b1"))
+      .def_property(
+          "max_abs_coordinate", field_get(&ProblemLimits::max_abs_coordinate),
+          field_set(&ProblemLimits::max_abs_coordinate, "ProblemLimits.max_abs_coordinate"))
+      .def_property("max_weight", field_get(&ProblemLimits::max_weight),
+                    field_set(&ProblemLimits::max_weight, "ProblemLimits.max_weight"));
 
   py::class_<Problem>(m, "Problem", R"doc(
 One preview window of the walking QP (docs/formulation.md, Sec. 2).
@@ -364,8 +406,11 @@ the values (the solvers report a bad problem as status invalid_problem).)doc")
            py::arg("weights") = Weights{}, py::arg("initial") = InitialState{},
            py::arg("footsteps") = std::vector<FootstepVariable>{},
            py::arg("footstep_index") = py::none(), py::arg("footstep_share") = py::none())
-      .def_readwrite("weights", &Problem::weights)
-      .def_readwrite("initial", &Problem::initial, "The state at sample 0 (InitialState).")
+      .def_property("weights", field_get(&Problem::weights),
+                    field_set(&Problem::weights, "Problem.weights"))
+      .def_property("initial", field_get(&Problem::initial),
+                    field_set(&Problem::initial, "Problem.initial"),
+                    "The state at sample 0 (InitialState).")
       .def_property_readonly("samples", &Problem::size, "N")
       .def("__len__", &Problem::size)
       .def_property(
@@ -404,9 +449,10 @@ the values (the solvers report a bad problem as status invalid_problem).)doc")
             set_vector(p, &PreviewSample::zmp_max, to_array(v, "zmp_max"), "zmp_max");
           },
           "(N, 2) upper bounds on R(theta)^T z [m]")
-      .def_readwrite("footsteps", &Problem::footsteps,
-                     "The footstep variables, a list of FootstepVariable (a copy; assign a "
-                     "list to replace them).")
+      .def_property("footsteps", field_get(&Problem::footsteps),
+                    field_set(&Problem::footsteps, "Problem.footsteps"),
+                    "The footstep variables, a list of FootstepVariable (a copy; assign a "
+                    "list to replace them).")
       .def_property_readonly("footstep_count", &Problem::footstep_count, "m")
       .def_property(
           "footstep_index", &get_footstep_index,
@@ -433,9 +479,10 @@ the values (the solvers report a bad problem as status invalid_problem).)doc")
           py::arg("shifts"),
           "(N, 2): how far each sample's rectangle and reference move, sum_i a_ki R(theta_i) "
           "s_i, for shifts s (an (m, 2) array, row i: s_i, e.g. Solution.footstep_shift)")
-      .def_readwrite("preview", &Problem::preview,
-                     "The samples as a list of PreviewSample (a copy; assign a list to "
-                     "replace them, which may change N).")
+      .def_property("preview", field_get(&Problem::preview),
+                    field_set(&Problem::preview, "Problem.preview"),
+                    "The samples as a list of PreviewSample (a copy; assign a list to "
+                    "replace them, which may change N).")
       .def(
           "check",
           [](const Problem& p, const ProblemLimits& limits) -> py::object {
@@ -475,16 +522,14 @@ With footstep variables, row i belongs to footstep i:
 com(problem) gives the (N, 2) CoM c = z + h cddot. Arrays are copies; assigning one
 (same N) writes it back.)doc");
   solution
-      .def(py::init([](int n, int footsteps) {
-             if (n < 0) throw py::value_error("n = " + std::to_string(n) + ": must be >= 0");
-             if (footsteps < 0)
-               throw py::value_error("footsteps = " + std::to_string(footsteps) +
-                                     ": must be >= 0");
+      .def(py::init([](const py::object& n, const py::object& footsteps) {
              Solution s;
-             s.resize(n, footsteps);
+             s.resize(
+                 static_cast<int>(to_integer(n, "n", 0, kMaxSamples)),
+                 static_cast<int>(to_integer(footsteps, "footsteps", 0, kMaxFootstepVariables)));
              return s;
            }),
-           py::arg("n") = 0, py::arg("footsteps") = 0)
+           py::arg("n").none(true) = 0, py::arg("footsteps").none(true) = 0)
       .def_property_readonly("samples", &Solution::size, "N")
       .def_property_readonly("footstep_count", &Solution::footstep_count, "m")
       .def("__len__", &Solution::size)

@@ -89,18 +89,20 @@ ActiveSet(n=0, footsteps=0): n samples (and footstep variables), all free.  Acti
 `footstep_states` the (m, 2) array of the footstep variables' shift bounds (row i:
 footstep i, column: the axis of its frame), empty without footstep variables.
 Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
-      .def(py::init([](int n, int footsteps) {
-             if (n < 0) throw py::value_error("n = " + std::to_string(n) + ": must be >= 0");
-             if (footsteps < 0)
-               throw py::value_error("footsteps = " + std::to_string(footsteps) +
-                                     ": must be >= 0");
-             ActiveSet s;
-             s.reset(n, footsteps);
-             return s;
-           }),
-           py::arg("n") = 0, py::arg("footsteps") = 0)
       .def(py::init([](const py::array& a) { return to_active_set(a, "active_set"); }),
            py::arg("states"))
+      .def(py::init([](const py::object& n, const py::object& footsteps) {
+             // An array-like (a list of rows) is a states array, as the overload above.
+             if (!PyIndex_Check(n.ptr()) && PySequence_Check(n.ptr()) &&
+                 !PyUnicode_Check(n.ptr()) && !PyBytes_Check(n.ptr()))
+               return to_active_set(n, "active_set");
+             ActiveSet s;
+             s.reset(
+                 static_cast<int>(to_integer(n, "n", 0, kMaxSamples)),
+                 static_cast<int>(to_integer(footsteps, "footsteps", 0, kMaxFootstepVariables)));
+             return s;
+           }),
+           py::arg("n").none(true) = 0, py::arg("footsteps").none(true) = 0)
       .def_property(
           "states", &active_set_array,
           [](ActiveSet& s, const py::object& v) { s = to_active_set(v, "states"); },
@@ -110,13 +112,12 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
       .def_property_readonly("footsteps", &ActiveSet::footsteps, "m")
       .def(
           "drop_footsteps",
-          [](ActiveSet& s, int count, int footsteps) {
-            if (count < 0 || footsteps < 0)
-              throw py::value_error("count = " + std::to_string(count) + ", footsteps = " +
-                                    std::to_string(footsteps) + ": must be >= 0");
-            s.drop_footsteps(count, footsteps);
+          [](ActiveSet& s, const py::object& count, const py::object& footsteps) {
+            const auto c = static_cast<int>(to_integer(count, "count", 0, kMaxSamples));
+            s.drop_footsteps(
+                c, static_cast<int>(to_integer(footsteps, "footsteps", 0, kMaxFootstepVariables)));
           },
-          py::arg("count"), py::arg("footsteps"),
+          py::arg("count").none(true), py::arg("footsteps").none(true),
           "In place: the first `count` footstep variables are gone (landed); footstep i takes "
           "the state of i + count; keeps `footsteps` entries, new ones free.")
       .def_property_readonly("samples", &ActiveSet::samples)
@@ -124,12 +125,13 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
       .def("count", &ActiveSet::count, "The number of fixed bounds.")
       .def(
           "shift",
-          [](ActiveSet& s, int shift, const py::object& n) {
-            const int size = n.is_none() ? s.samples() : n.cast<int>();
-            if (size < 0) throw py::value_error("n = " + std::to_string(size) + ": must be >= 0");
-            s.shift(shift, size);
+          [](ActiveSet& s, const py::object& shift, const py::object& n) {
+            const auto by = static_cast<int>(to_integer(shift, "shift", -kMaxSamples, kMaxSamples));
+            const int size =
+                n.is_none() ? s.samples() : static_cast<int>(to_integer(n, "n", 0, kMaxSamples));
+            s.shift(by, size);
           },
-          py::arg("shift"), py::arg("n") = py::none(),
+          py::arg("shift").none(true), py::arg("n") = py::none(),
           "In place: the active set of the next control step; sample k takes the state of "
           "sample k + shift, the last samples become free; keeps n samples (default: as now).")
       .def("__eq__",
@@ -177,16 +179,33 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
   as_settings.def(py::init(&settings_from_kwargs<ActiveSetSettings>))
       .def_static("exact", &ActiveSetSettings::exact)
       .def_static("paper_approximate", &ActiveSetSettings::paper_approximate)
-      .def_readwrite("mode", &ActiveSetSettings::mode)
-      .def_readwrite("max_iterations", &ActiveSetSettings::max_iterations)
-      .def_readwrite("multiplier_tolerance", &ActiveSetSettings::multiplier_tolerance)
-      .def_readwrite("step_tolerance", &ActiveSetSettings::step_tolerance)
-      .def_readwrite("refinement_steps", &ActiveSetSettings::refinement_steps)
-      .def_readwrite("refinement_tolerance", &ActiveSetSettings::refinement_tolerance)
-      .def_readwrite("accuracy_tolerance", &ActiveSetSettings::accuracy_tolerance)
-      .def_readwrite("check_kkt", &ActiveSetSettings::check_kkt)
-      .def_readwrite("kkt_tolerance", &ActiveSetSettings::kkt_tolerance)
-      .def_readwrite("regularization", &ActiveSetSettings::regularization)
+      .def_property("mode", field_get(&ActiveSetSettings::mode),
+                    field_set(&ActiveSetSettings::mode, "ActiveSetSettings.mode"))
+      .def_property(
+          "max_iterations", field_get(&ActiveSetSettings::max_iterations),
+          field_set(&ActiveSetSettings::max_iterations, "ActiveSetSettings.max_iterations"))
+      .def_property("multiplier_tolerance", field_get(&ActiveSetSettings::multiplier_tolerance),
+                    field_set(&ActiveSetSettings::multiplier_tolerance,
+                              "ActiveSetSettings.multiplier_tolerance"))
+      .def_property(
+          "step_tolerance", field_get(&ActiveSetSettings::step_tolerance),
+          field_set(&ActiveSetSettings::step_tolerance, "ActiveSetSettings.step_tolerance"))
+      .def_property(
+          "refinement_steps", field_get(&ActiveSetSettings::refinement_steps),
+          field_set(&ActiveSetSettings::refinement_steps, "ActiveSetSettings.refinement_steps"))
+      .def_property("refinement_tolerance", field_get(&ActiveSetSettings::refinement_tolerance),
+                    field_set(&ActiveSetSettings::refinement_tolerance,
+                              "ActiveSetSettings.refinement_tolerance"))
+      .def_property(
+          "accuracy_tolerance", field_get(&ActiveSetSettings::accuracy_tolerance),
+          field_set(&ActiveSetSettings::accuracy_tolerance, "ActiveSetSettings.accuracy_tolerance"))
+      .def_property("check_kkt", field_get(&ActiveSetSettings::check_kkt),
+                    field_set(&ActiveSetSettings::check_kkt, "ActiveSetSettings.check_kkt"))
+      .def_property("kkt_tolerance", field_get(&ActiveSetSettings::kkt_tolerance),
+                    field_set(&ActiveSetSettings::kkt_tolerance, "ActiveSetSettings.kkt_tolerance"))
+      .def_property(
+          "regularization", field_get(&ActiveSetSettings::regularization),
+          field_set(&ActiveSetSettings::regularization, "ActiveSetSettings.regularization"))
       .def("validate", &ActiveSetSettings::validate,
            "Raises ValueError naming the field and its value.")
       .def("__repr__", [](py::handle self) {
@@ -208,23 +227,31 @@ from a working set (ActiveSet or (N, 2) array) and optionally a previous Solutio
 ZMP path seeds the starting point. Both return a SolveStatus and release the GIL; a bad
 problem is status invalid_problem with info.message, never an exception.)doc");
   as_solver
-      .def(py::init([](int max_samples, const ActiveSetSettings& settings, int max_footsteps) {
-             return new AsSolver(max_samples, settings, max_footsteps);
+      .def(py::init([](const py::object& max_samples, const py::object& settings,
+                       const py::object& max_footsteps) {
+             return new AsSolver(
+                 static_cast<int>(to_integer(max_samples, "max_samples", 1, kMaxSamples)),
+                 field_value<ActiveSetSettings>(settings, "settings"),
+                 static_cast<int>(
+                     to_integer(max_footsteps, "max_footsteps", 0, kMaxActiveSetFootsteps)));
            }),
-           py::arg("max_samples"), py::arg("settings") = ActiveSetSettings{},
-           py::arg("max_footsteps") = 4)
+           py::arg("max_samples").none(true), py::arg("settings").none(true) = ActiveSetSettings{},
+           py::arg("max_footsteps").none(true) = 4)
       .def(
           "solve",
-          [](AsSolver& s, Problem problem) {  // a copy: the Python object may change meanwhile
+          [](AsSolver& s, const py::object& problem_obj) {
+            // A copy: the Python object may change meanwhile.
+            const Problem problem = field_value<Problem>(problem_obj, "problem");
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(s.mutex);
             return s.solver.solve(problem);
           },
-          py::arg("problem"), "Cold start; returns the SolveStatus.")
+          py::arg("problem").none(true), "Cold start; returns the SolveStatus.")
       .def(
           "solve",
-          [](AsSolver& s, Problem problem, const py::object& active_set,
+          [](AsSolver& s, const py::object& problem_obj, const py::object& active_set,
              const py::object& previous_solution) {
+            const Problem problem = field_value<Problem>(problem_obj, "problem");
             const ActiveSet guess = to_active_set(active_set, "active_set");
             Solution previous;
             const bool have_previous = !previous_solution.is_none();
@@ -239,7 +266,8 @@ problem is status invalid_problem with info.message, never an exception.)doc");
             std::lock_guard<std::mutex> lock(s.mutex);
             return s.solver.solve(problem, guess, have_previous ? &previous : nullptr);
           },
-          py::arg("problem"), py::arg("active_set"), py::arg("previous_solution") = py::none(),
+          py::arg("problem").none(true), py::arg("active_set").none(true),
+          py::arg("previous_solution") = py::none(),
           "Hot start from a working set and, optionally, a previous solution (row k-1 of "
           "its state seeds sample k); returns the SolveStatus.")
       .def_property_readonly(
@@ -255,10 +283,16 @@ problem is status invalid_problem with info.message, never an exception.)doc");
   py::class_<DenseSettings>(m, "DenseSettings",
                             "Settings of DenseSolver (the C++ fields; DenseSettings(**fields)).")
       .def(py::init(&settings_from_kwargs<DenseSettings>))
-      .def_readwrite("max_iterations", &DenseSettings::max_iterations)
-      .def_readwrite("feasibility_tolerance", &DenseSettings::feasibility_tolerance)
-      .def_readwrite("dependence_tolerance", &DenseSettings::dependence_tolerance)
-      .def_readwrite("refinement_steps", &DenseSettings::refinement_steps)
+      .def_property("max_iterations", field_get(&DenseSettings::max_iterations),
+                    field_set(&DenseSettings::max_iterations, "DenseSettings.max_iterations"))
+      .def_property(
+          "feasibility_tolerance", field_get(&DenseSettings::feasibility_tolerance),
+          field_set(&DenseSettings::feasibility_tolerance, "DenseSettings.feasibility_tolerance"))
+      .def_property(
+          "dependence_tolerance", field_get(&DenseSettings::dependence_tolerance),
+          field_set(&DenseSettings::dependence_tolerance, "DenseSettings.dependence_tolerance"))
+      .def_property("refinement_steps", field_get(&DenseSettings::refinement_steps),
+                    field_set(&DenseSettings::refinement_steps, "DenseSettings.refinement_steps"))
       .def("validate", &DenseSettings::validate,
            "Raises ValueError naming the field and its value.")
       .def("__repr__", [](py::handle self) {
@@ -287,33 +321,43 @@ v = (u^x_0..u^x_{N-1}, u^y_0..u^y_{N-1}, s_0, .., s_{m-1}), eq. D.10, D.20; n = 
 hessian() (n, n), gradient() (n,), constant(), constraint_matrix() (n, n),
 constraint_lower() and constraint_upper() (n,), all copies.)doc");
   dense
-      .def(py::init([](int max_samples, const DenseSettings& settings, int max_footsteps) {
-             return new Dense(max_samples, settings, max_footsteps);
+      .def(py::init([](const py::object& max_samples, const py::object& settings,
+                       const py::object& max_footsteps) {
+             return new Dense(
+                 static_cast<int>(to_integer(max_samples, "max_samples", 1, kMaxDenseSamples)),
+                 field_value<DenseSettings>(settings, "settings"),
+                 static_cast<int>(
+                     to_integer(max_footsteps, "max_footsteps", 0, kMaxFootstepVariables)));
            }),
-           py::arg("max_samples"), py::arg("settings") = DenseSettings{},
-           py::arg("max_footsteps") = int{DenseSolver::kDefaultFootsteps})
-      .def_property_readonly("footstep_capacity",
-                             [](Dense& s) {
-                               std::lock_guard<std::mutex> lock(s.mutex);
-                               return s.solver.footstep_capacity();
-                             },
-                             "The most footstep variables this solver accepts.")
+           py::arg("max_samples").none(true), py::arg("settings").none(true) = DenseSettings{},
+           py::arg("max_footsteps").none(true) = int{DenseSolver::kDefaultFootsteps})
+      .def_property_readonly(
+          "footstep_capacity",
+          [](Dense& s) {
+            std::lock_guard<std::mutex> lock(s.mutex);
+            return s.solver.footstep_capacity();
+          },
+          "The most footstep variables this solver accepts.")
       .def(
           "solve",
-          [](Dense& s, Problem problem) {
+          [](Dense& s, const py::object& problem_obj) {
+            const Problem problem = field_value<Problem>(problem_obj, "problem");
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(s.mutex);
             return s.solver.solve(problem);
           },
-          py::arg("problem"), "Forms the condensed QP and solves it; returns the SolveStatus.")
+          py::arg("problem").none(true),
+          "Forms the condensed QP and solves it; returns the SolveStatus.")
       .def(
           "form",
-          [](Dense& s, Problem problem) {
+          [](Dense& s, const py::object& problem_obj) {
+            const Problem problem = field_value<Problem>(problem_obj, "problem");
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(s.mutex);
             return s.solver.form(problem);
           },
-          py::arg("problem"), "Forms the condensed QP only; returns solved or invalid_problem.")
+          py::arg("problem").none(true),
+          "Forms the condensed QP only; returns solved or invalid_problem.")
       .def_property_readonly("dense_info",
                              [](Dense& s) {
                                std::lock_guard<std::mutex> lock(s.mutex);

@@ -179,6 +179,10 @@ py::dict footstep_table(const WalkSimulation& sim) {
 /// Runs the walk as run_walk() does, without the GIL, in chunks so that Ctrl-C (a pending
 /// signal) stops it between chunks with KeyboardInterrupt.
 py::dict simulate(Scenario scenario) {
+  // Fields changed in code bypass the reader: a giant preview would be a giant allocation.
+  if (scenario.preview.samples < 1 || scenario.preview.samples > kMaxPreviewSamples)
+    throw py::value_error("preview.samples = " + std::to_string(scenario.preview.samples) +
+                          ": must be in [1, " + std::to_string(kMaxPreviewSamples) + "]");
   std::stable_sort(scenario.disturbances.begin(), scenario.disturbances.end(),
                    [](const Disturbance& a, const Disturbance& b) { return a.t < b.t; });
   std::unique_ptr<WalkSimulation> sim;
@@ -271,29 +275,38 @@ void bind_walking(py::module_& parent) {
 
   py::class_<Footstep>(m, "Footstep", "Footstep(side=Side.left, x=0, y=0, theta=0) [m, rad]")
       .def(py::init(&from_kwargs<Footstep>))
-      .def_readwrite("side", &Footstep::side)
-      .def_readwrite("x", &Footstep::x)
-      .def_readwrite("y", &Footstep::y)
-      .def_readwrite("theta", &Footstep::theta)
-      .def("__repr__",
-           [](py::handle self) { return repr_fields(self, {"side", "x", "y", "theta"}); });
+      .def_property("side", field_get(&Footstep::side), field_set(&Footstep::side, "Footstep.side"))
+      .def_property("x", field_get(&Footstep::x), field_set(&Footstep::x, "Footstep.x"))
+      .def_property("y", field_get(&Footstep::y), field_set(&Footstep::y, "Footstep.y"))
+      .def_property("theta", field_get(&Footstep::theta),
+                    field_set(&Footstep::theta, "Footstep.theta"))
+      .def("__repr__", [](py::handle self) {
+        return repr_fields(self, {"side", "x", "y", "theta"});
+      });
 
   py::class_<FootGeometry>(m, "FootGeometry",
                            "FootGeometry(length=0.2, width=0.1, safety_margin=0.01) [m]")
       .def(py::init(&from_kwargs<FootGeometry>))
-      .def_readwrite("length", &FootGeometry::length)
-      .def_readwrite("width", &FootGeometry::width)
-      .def_readwrite("safety_margin", &FootGeometry::safety_margin)
+      .def_property("length", field_get(&FootGeometry::length),
+                    field_set(&FootGeometry::length, "FootGeometry.length"))
+      .def_property("width", field_get(&FootGeometry::width),
+                    field_set(&FootGeometry::width, "FootGeometry.width"))
+      .def_property("safety_margin", field_get(&FootGeometry::safety_margin),
+                    field_set(&FootGeometry::safety_margin, "FootGeometry.safety_margin"))
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"length", "width", "safety_margin"});
       });
 
   py::class_<Timing>(m, "Timing", "Phase durations in ticks (microseconds).")
       .def(py::init(&from_kwargs<Timing>))
-      .def_readwrite("single_support", &Timing::single_support)
-      .def_readwrite("double_support", &Timing::double_support)
-      .def_readwrite("initial_double_support", &Timing::initial_double_support)
-      .def_readwrite("final_double_support", &Timing::final_double_support)
+      .def_property("single_support", field_get(&Timing::single_support),
+                    field_set(&Timing::single_support, "Timing.single_support"))
+      .def_property("double_support", field_get(&Timing::double_support),
+                    field_set(&Timing::double_support, "Timing.double_support"))
+      .def_property("initial_double_support", field_get(&Timing::initial_double_support),
+                    field_set(&Timing::initial_double_support, "Timing.initial_double_support"))
+      .def_property("final_double_support", field_get(&Timing::final_double_support),
+                    field_set(&Timing::final_double_support, "Timing.final_double_support"))
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"single_support", "double_support", "initial_double_support",
                                   "final_double_support"});
@@ -301,9 +314,12 @@ void bind_walking(py::module_& parent) {
 
   py::class_<Rectangle>(m, "Rectangle", "A rectangle: centre (2,), angle theta, half_size (2,).")
       .def(py::init(&from_kwargs<Rectangle>))
-      .def_readwrite("centre", &Rectangle::centre)
-      .def_readwrite("theta", &Rectangle::theta)
-      .def_readwrite("half_size", &Rectangle::half_size)
+      .def_property("centre", field_get(&Rectangle::centre),
+                    field_set(&Rectangle::centre, "Rectangle.centre"))
+      .def_property("theta", field_get(&Rectangle::theta),
+                    field_set(&Rectangle::theta, "Rectangle.theta"))
+      .def_property("half_size", field_get(&Rectangle::half_size),
+                    field_set(&Rectangle::half_size, "Rectangle.half_size"))
       .def("local", &Rectangle::local, py::arg("p"), "R(theta)^T (p - centre)")
       .def("lower_bound", &Rectangle::lower_bound, "Bounds on R(theta)^T z (world units).")
       .def("upper_bound", &Rectangle::upper_bound)
@@ -344,14 +360,22 @@ void bind_walking(py::module_& parent) {
   py::class_<FootstepGenerator>(m, "FootstepGenerator",
                                 "Regular footsteps (docs/walking.md, Sec. 2.1).")
       .def(py::init(&from_kwargs<FootstepGenerator>))
-      .def_readwrite("steps", &FootstepGenerator::steps)
-      .def_readwrite("step_length", &FootstepGenerator::step_length)
-      .def_readwrite("step_width", &FootstepGenerator::step_width)
-      .def_readwrite("turn", &FootstepGenerator::turn)
-      .def_readwrite("first_swing", &FootstepGenerator::first_swing)
-      .def_readwrite("x", &FootstepGenerator::x)
-      .def_readwrite("y", &FootstepGenerator::y)
-      .def_readwrite("theta", &FootstepGenerator::theta);
+      .def_property("steps", field_get(&FootstepGenerator::steps),
+                    field_set(&FootstepGenerator::steps, "FootstepGenerator.steps"))
+      .def_property("step_length", field_get(&FootstepGenerator::step_length),
+                    field_set(&FootstepGenerator::step_length, "FootstepGenerator.step_length"))
+      .def_property("step_width", field_get(&FootstepGenerator::step_width),
+                    field_set(&FootstepGenerator::step_width, "FootstepGenerator.step_width"))
+      .def_property("turn", field_get(&FootstepGenerator::turn),
+                    field_set(&FootstepGenerator::turn, "FootstepGenerator.turn"))
+      .def_property("first_swing", field_get(&FootstepGenerator::first_swing),
+                    field_set(&FootstepGenerator::first_swing, "FootstepGenerator.first_swing"))
+      .def_property("x", field_get(&FootstepGenerator::x),
+                    field_set(&FootstepGenerator::x, "FootstepGenerator.x"))
+      .def_property("y", field_get(&FootstepGenerator::y),
+                    field_set(&FootstepGenerator::y, "FootstepGenerator.y"))
+      .def_property("theta", field_get(&FootstepGenerator::theta),
+                    field_set(&FootstepGenerator::theta, "FootstepGenerator.theta"));
   m.def("generate_footsteps", &generate_footsteps, py::arg("generator"));
 
   py::class_<HeightProfile> height(m, "HeightProfile",
@@ -361,10 +385,14 @@ void bind_walking(py::module_& parent) {
       .value("linear", HeightProfile::Interpolation::linear)
       .value("smooth", HeightProfile::Interpolation::smooth);
   py::class_<HeightProfile::Knot>(height, "Knot", "Knot(t=ticks, z=metres)")
-      .def(py::init([](Tick t, double z) { return HeightProfile::Knot{t, z}; }), py::arg("t"),
-           py::arg("z"))
-      .def_readwrite("t", &HeightProfile::Knot::t)
-      .def_readwrite("z", &HeightProfile::Knot::z);
+      .def(py::init([](Tick t, double z) {
+             return HeightProfile::Knot{t, z};
+           }),
+           py::arg("t"), py::arg("z"))
+      .def_property("t", field_get(&HeightProfile::Knot::t),
+                    field_set(&HeightProfile::Knot::t, "Knot.t"))
+      .def_property("z", field_get(&HeightProfile::Knot::z),
+                    field_set(&HeightProfile::Knot::z, "Knot.z"));
   height.def(py::init<>())
       .def(py::init<double>(), py::arg("constant"))
       .def(py::init<std::vector<HeightProfile::Knot>, HeightProfile::Interpolation>(),
@@ -379,38 +407,49 @@ void bind_walking(py::module_& parent) {
                               "PreviewSettings(samples=75, period=20000 ticks, sampling, "
                               "first_sample)")
       .def(py::init(&from_kwargs<PreviewSettings>))
-      .def_readwrite("samples", &PreviewSettings::samples)
-      .def_readwrite("period", &PreviewSettings::period)
-      .def_readwrite("sampling", &PreviewSettings::sampling)
-      .def_readwrite("first_sample", &PreviewSettings::first_sample)
+      .def_property("samples", field_get(&PreviewSettings::samples),
+                    field_set(&PreviewSettings::samples, "PreviewSettings.samples"))
+      .def_property("period", field_get(&PreviewSettings::period),
+                    field_set(&PreviewSettings::period, "PreviewSettings.period"))
+      .def_property("sampling", field_get(&PreviewSettings::sampling),
+                    field_set(&PreviewSettings::sampling, "PreviewSettings.sampling"))
+      .def_property("first_sample", field_get(&PreviewSettings::first_sample),
+                    field_set(&PreviewSettings::first_sample, "PreviewSettings.first_sample"))
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"samples", "period", "sampling", "first_sample"});
       });
 
   py::class_<Robot>(m, "Robot", "Robot(com_height=0.8, mass=0, foot=FootGeometry())")
       .def(py::init(&from_kwargs<Robot>))
-      .def_readwrite("com_height", &Robot::com_height)
-      .def_readwrite("mass", &Robot::mass)
-      .def_readwrite("foot", &Robot::foot);
+      .def_property("com_height", field_get(&Robot::com_height),
+                    field_set(&Robot::com_height, "Robot.com_height"))
+      .def_property("mass", field_get(&Robot::mass), field_set(&Robot::mass, "Robot.mass"))
+      .def_property("foot", field_get(&Robot::foot), field_set(&Robot::foot, "Robot.foot"));
 
   py::class_<Disturbance>(m, "Disturbance",
                           "An impulse: the CoM velocity jumps by delta_velocity (2,) at t.")
       .def(py::init(&from_kwargs<Disturbance>))
-      .def_readwrite("t", &Disturbance::t)
-      .def_readwrite("delta_velocity", &Disturbance::delta_velocity);
+      .def_property("t", field_get(&Disturbance::t), field_set(&Disturbance::t, "Disturbance.t"))
+      .def_property("delta_velocity", field_get(&Disturbance::delta_velocity),
+                    field_set(&Disturbance::delta_velocity, "Disturbance.delta_velocity"));
 
   py::class_<SolverChoice>(m, "SolverChoice",
                            "name ('as'), active_set (ActiveSetSettings), hot_start")
       .def(py::init(&from_kwargs<SolverChoice>))
-      .def_readwrite("name", &SolverChoice::name)
-      .def_readwrite("active_set", &SolverChoice::active_set)
-      .def_readwrite("hot_start", &SolverChoice::hot_start)
+      .def_property("name", field_get(&SolverChoice::name),
+                    field_set(&SolverChoice::name, "SolverChoice.name"))
+      .def_property("active_set", field_get(&SolverChoice::active_set),
+                    field_set(&SolverChoice::active_set, "SolverChoice.active_set"))
+      .def_property("hot_start", field_get(&SolverChoice::hot_start),
+                    field_set(&SolverChoice::hot_start, "SolverChoice.hot_start"))
       .def("label", &SolverChoice::label);
 
   py::class_<FallCriterion>(m, "FallCriterion", "margin [m], stop_after [ticks]")
       .def(py::init(&from_kwargs<FallCriterion>))
-      .def_readwrite("margin", &FallCriterion::margin)
-      .def_readwrite("stop_after", &FallCriterion::stop_after);
+      .def_property("margin", field_get(&FallCriterion::margin),
+                    field_set(&FallCriterion::margin, "FallCriterion.margin"))
+      .def_property("stop_after", field_get(&FallCriterion::stop_after),
+                    field_set(&FallCriterion::stop_after, "FallCriterion.stop_after"));
 
   py::class_<Scenario>(m, "Scenario", R"doc(A walking scenario (docs/walking.md, Sec. 7).
 
@@ -420,19 +459,32 @@ scenario.solver.hot_start = False); such changes bypass the reader's checks, but
 simulation still refuses bad footsteps, timing, preview and solver settings (ValueError).
 Nested fields are references: scenario.robot.foot.length = 0.22 changes the scenario.)doc")
       .def(py::init<>())
-      .def_readwrite("name", &Scenario::name)
-      .def_readwrite("source", &Scenario::source)
-      .def_readwrite("robot", &Scenario::robot)
-      .def_readwrite("footsteps", &Scenario::footsteps, "list of Footstep (a copy)")
-      .def_readwrite("timing", &Scenario::timing)
-      .def_readwrite("control_period", &Scenario::control_period, "[ticks]")
-      .def_readwrite("preview", &Scenario::preview)
-      .def_readwrite("height", &Scenario::height)
-      .def_readwrite("weights", &Scenario::weights)
-      .def_readwrite("solver", &Scenario::solver)
-      .def_readwrite("disturbances", &Scenario::disturbances, "list of Disturbance (a copy)")
-      .def_readwrite("fall", &Scenario::fall)
-      .def_readwrite("warnings", &Scenario::warnings)
+      .def_property("name", field_get(&Scenario::name), field_set(&Scenario::name, "Scenario.name"))
+      .def_property("source", field_get(&Scenario::source),
+                    field_set(&Scenario::source, "Scenario.source"))
+      .def_property("robot", field_get(&Scenario::robot),
+                    field_set(&Scenario::robot, "Scenario.robot"))
+      .def_property("footsteps", field_get(&Scenario::footsteps),
+                    field_set(&Scenario::footsteps, "Scenario.footsteps"),
+                    "list of Footstep (a copy)")
+      .def_property("timing", field_get(&Scenario::timing),
+                    field_set(&Scenario::timing, "Scenario.timing"))
+      .def_property("control_period", field_get(&Scenario::control_period),
+                    field_set(&Scenario::control_period, "Scenario.control_period"), "[ticks]")
+      .def_property("preview", field_get(&Scenario::preview),
+                    field_set(&Scenario::preview, "Scenario.preview"))
+      .def_property("height", field_get(&Scenario::height),
+                    field_set(&Scenario::height, "Scenario.height"))
+      .def_property("weights", field_get(&Scenario::weights),
+                    field_set(&Scenario::weights, "Scenario.weights"))
+      .def_property("solver", field_get(&Scenario::solver),
+                    field_set(&Scenario::solver, "Scenario.solver"))
+      .def_property("disturbances", field_get(&Scenario::disturbances),
+                    field_set(&Scenario::disturbances, "Scenario.disturbances"),
+                    "list of Disturbance (a copy)")
+      .def_property("fall", field_get(&Scenario::fall), field_set(&Scenario::fall, "Scenario.fall"))
+      .def_property("warnings", field_get(&Scenario::warnings),
+                    field_set(&Scenario::warnings, "Scenario.warnings"))
       .def("plan", &Scenario::plan, "The WalkPlan (ValueError if the footsteps are bad).")
       .def("copy", [](const Scenario& s) { return Scenario(s); })
       .def("__copy__", [](const Scenario& s) { return Scenario(s); })
@@ -445,7 +497,7 @@ Nested fields are references: scenario.robot.foot.length = 0.22 changes the scen
   m.def(
       "load_scenario",
       [](const py::object& path) {
-        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        const std::string p = path_string(path, "path");
         py::gil_scoped_release release;
         return load_scenario(p);
       },

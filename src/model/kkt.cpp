@@ -7,12 +7,6 @@
 namespace zmpc {
 namespace {
 
-// x_k of the solution, k = 0..N (k = 0 is the initial state).
-Vector6 state_at(const Problem& p, const Solution& s, int k) {
-  return k == 0 ? p.initial.stacked() : Vector6(s.state.col(k - 1));
-}
-
-
 }  // namespace
 
 double KktResiduals::max_relative() const {
@@ -35,91 +29,117 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
     r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
     return r;
   }
-  const Vector6 q_diag = (Vector6() << w.zmp, w.velocity, w.acceleration, w.zmp, w.velocity,
-                          w.acceleration).finished();
-  SampleDynamics next_dynamics = p.dynamics(0);
+  // Scalar code (this runs inside every solve as the solvers' self-check), both axes at once
+  // (o = 0: x, o = 3: y). Scales are >= 1, so they are computed only where the ratio could
+  // be a new maximum. std::max drops NaN: every residual is also summed into `probe`, so
+  // that a NaN or an infinity anywhere in the solution poisons the result.
+  const double q_diag[3] = {w.zmp, w.velocity, w.acceleration};
+  const Vector6 x0 = p.initial.stacked();
+  const double* x_prev = x0.data();
+  SampleDynamics in = p.dynamics(0);  // from sample k-1 to k
+  double probe = 0.0;
   for (int k = 1; k <= n; ++k) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
-    const SampleDynamics in = next_dynamics;  // from sample k-1 to k
-    const Vector6 x = s.state.col(k - 1);
-    const Vector6 lambda = s.dynamics_multiplier.col(k - 1);
-
-    // Dynamics, eq. (2.4): A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k.
-    const Vector6 x_prev = state_at(p, s, k - 1);
-    const Vector6 predicted = in.step(x_prev, Vector2(s.jerk.col(k - 1)));
-    const SampleDynamics in_abs = {in.T, std::abs(in.a13), std::abs(in.b1), in.b2};
-    const double dyn = (predicted - x).lpNorm<Eigen::Infinity>();
-    r.dynamics = std::max(r.dynamics, dyn);
-    // Scales are >= 1, so they are computed only where the ratio could be a new maximum
-    // (this runs inside every solve as the solvers' self-check). NaN falls through to poison.
-    if (!(dyn <= r.dynamics_relative)) {
-      const Vector6 predicted_scale =
-          in_abs.step(Vector6(x_prev.cwiseAbs()), Vector2(s.jerk.col(k - 1).cwiseAbs()));
-      r.dynamics_relative = std::max(
-          r.dynamics_relative, dyn / std::max({1.0, predicted_scale.lpNorm<Eigen::Infinity>(),
-                                               x.lpNorm<Eigen::Infinity>()}));
-    }
-
-    // Stationarity in x_k, eq. (2.5): Q x + q - lambda_k + A_k^T lambda_{k+1} - Rbar_k mu_k.
+    const double* x = s.state.col(k - 1).data();
+    const double* lambda = s.dynamics_multiplier.col(k - 1).data();
+    const double* u = s.jerk.col(k - 1).data();
+    const double* mu = s.bound_multiplier.col(k - 1).data();
+    const bool last = k == n;
+    const SampleDynamics next = last ? SampleDynamics{} : p.dynamics(k);
+    const double* lambda_next = last ? nullptr : s.dynamics_multiplier.col(k).data();
     const Vector2 shift = footsteps > 0 ? p.support_shift(k, s.footstep_shift) : Vector2::Zero();
-    const Vector2 ref = q.zmp_ref + shift;
-    Vector6 grad_f = q_diag.cwiseProduct(x);
-    grad_f(0) -= w.zmp * ref.x();
-    grad_f(3) -= w.zmp * ref.y();
-    // Scales are the magnitudes of the summed terms, |A|^T |lambda| etc. (componentwise
-    // backward error): a product that cancels must not shrink its own yardstick.
-    Vector6 coupling = Vector6::Zero();
-    if (k < n) {
-      next_dynamics = p.dynamics(k);
-      coupling = next_dynamics.transposed_state(s.dynamics_multiplier.col(k));
-    }
-    const Vector2 mu = s.bound_multiplier.col(k - 1);
     const double cs = std::cos(q.theta), sn = std::sin(q.theta);  // R(theta_k)
-    const Vector2 r_mu(cs * mu.x() - sn * mu.y(), sn * mu.x() + cs * mu.y());
-    Vector6 bound_term = Vector6::Zero();
-    bound_term(0) = r_mu.x();
-    bound_term(3) = r_mu.y();
-    const Vector6 st = grad_f - lambda + coupling - bound_term;
-    const double st_norm = st.lpNorm<Eigen::Infinity>();
-    r.stationarity = std::max(r.stationarity, st_norm);
-    if (!(st_norm <= r.stationarity_relative)) {
-      Vector6 coupling_scale = Vector6::Zero();
-      if (k < n) {
-        SampleDynamics a = next_dynamics;
-        a.a13 = std::abs(a.a13);
-        coupling_scale = a.transposed_state(s.dynamics_multiplier.col(k).cwiseAbs());
-      }
-      const double st_scale =
-          std::max({1.0, grad_f.lpNorm<Eigen::Infinity>(), lambda.lpNorm<Eigen::Infinity>(),
-                    coupling_scale.lpNorm<Eigen::Infinity>(), mu.lpNorm<Eigen::Infinity>()});
-      r.stationarity_relative = std::max(r.stationarity_relative, st_norm / st_scale);
-    }
+    const double r_mu[2] = {cs * mu[0] - sn * mu[1], sn * mu[0] + cs * mu[1]};
+    const double ref[2] = {q.zmp_ref.x() + shift.x(), q.zmp_ref.y() + shift.y()};
 
-    // Stationarity in u_{k-1}: w_jerk u + B_{k-1}^T lambda_k.
-    const Vector2 ju = w.jerk * s.jerk.col(k - 1);
-    const Vector2 bl = in.transposed_input(lambda);
-    const double su = (ju + bl).lpNorm<Eigen::Infinity>();
-    r.stationarity = std::max(r.stationarity, su);
-    if (!(su <= r.stationarity_relative)) {
-      const Vector2 bl_scale = in_abs.transposed_input(lambda.cwiseAbs());
-      r.stationarity_relative = std::max(
-          r.stationarity_relative,
-          su / std::max({1.0, ju.lpNorm<Eigen::Infinity>(), bl_scale.lpNorm<Eigen::Infinity>()}));
+    double dyn = 0.0, st_norm = 0.0, su_norm = 0.0;
+    double grad[6];  // Q x + q
+    for (int o = 0; o < 6; o += 3) {
+      const int a = o / 3;
+      const double* xp = x_prev + o;
+      const double* xa = x + o;
+      const double* l = lambda + o;
+      // Dynamics, eq. (2.4): A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k.
+      const double d0 = xp[0] + in.T * xp[1] + in.a13 * xp[2] + in.b1 * u[a] - xa[0];
+      const double d1 = xp[1] + in.T * xp[2] + in.b2 * u[a] - xa[1];
+      const double d2 = xp[2] + in.T * u[a] - xa[2];
+      dyn = std::max(dyn, std::max(std::abs(d0), std::max(std::abs(d1), std::abs(d2))));
+      // Stationarity in x_k, eq. (2.5): Q x + q - lambda_k + A_k^T lambda_{k+1} - Rbar_k mu_k.
+      grad[o] = q_diag[0] * xa[0] - w.zmp * ref[a];
+      grad[o + 1] = q_diag[1] * xa[1], grad[o + 2] = q_diag[2] * xa[2];
+      double c0 = 0.0, c1 = 0.0, c2 = 0.0;
+      if (!last) {
+        const double* ln = lambda_next + o;
+        c0 = ln[0], c1 = next.T * ln[0] + ln[1], c2 = next.a13 * ln[0] + next.T * ln[1] + ln[2];
+      }
+      const double st0 = grad[o] - l[0] + c0 - r_mu[a], st1 = grad[o + 1] - l[1] + c1;
+      const double st2 = grad[o + 2] - l[2] + c2;
+      st_norm = std::max(st_norm, std::max(std::abs(st0), std::max(std::abs(st1), std::abs(st2))));
+      // Stationarity in u_{k-1}: w_jerk u + B_{k-1}^T lambda_k.
+      const double su = w.jerk * u[a] + in.b1 * l[0] + in.b2 * l[1] + in.T * l[2];
+      su_norm = std::max(su_norm, std::abs(su));
+      probe += (d0 + d1 + d2) + (st0 + st1 + st2) + su;
+    }
+    r.dynamics = std::max(r.dynamics, dyn);
+    r.stationarity = std::max(r.stationarity, std::max(st_norm, su_norm));
+
+    // The scales: the magnitudes of the summed terms, |A| |x| + |B| |u|, |A|^T |lambda| etc.
+    // (componentwise backward error), so that a product that cancels does not shrink its
+    // own yardstick; each over both axes, as the 6-vector norms of eq. (2.4)-(2.5).
+    if (!(dyn <= r.dynamics_relative)) {
+      double scale = 1.0;
+      for (int o = 0; o < 6; o += 3) {
+        const double* xp = x_prev + o;
+        const double* xa = x + o;
+        const double au = std::abs(u[o / 3]);
+        const double m0 = std::abs(xp[0]), m1 = std::abs(xp[1]), m2 = std::abs(xp[2]);
+        scale = std::max({scale, m0 + in.T * m1 + std::abs(in.a13) * m2 + std::abs(in.b1) * au,
+                          m1 + in.T * m2 + in.b2 * au, m2 + in.T * au, std::abs(xa[0]),
+                          std::abs(xa[1]), std::abs(xa[2])});
+      }
+      r.dynamics_relative = std::max(r.dynamics_relative, dyn / scale);
+    }
+    if (!(st_norm <= r.stationarity_relative)) {
+      double scale = std::max({1.0, std::abs(mu[0]), std::abs(mu[1])});
+      for (int o = 0; o < 6; ++o)
+        scale = std::max(scale, std::max(std::abs(grad[o]), std::abs(lambda[o])));
+      if (!last) {
+        for (int o = 0; o < 6; o += 3) {
+          const double* ln = lambda_next + o;
+          const double n0 = std::abs(ln[0]), n1 = std::abs(ln[1]), n2 = std::abs(ln[2]);
+          scale = std::max({scale, n0, next.T * n0 + n1,
+                            std::abs(next.a13) * n0 + next.T * n1 + n2});
+        }
+      }
+      r.stationarity_relative = std::max(r.stationarity_relative, st_norm / scale);
+    }
+    if (!(su_norm <= r.stationarity_relative)) {
+      double scale = 1.0;
+      for (int o = 0; o < 6; o += 3) {
+        const double* l = lambda + o;
+        scale = std::max({scale, std::abs(w.jerk * u[o / 3]),
+                          std::abs(in.b1) * std::abs(l[0]) + in.b2 * std::abs(l[1]) +
+                              in.T * std::abs(l[2])});
+      }
+      r.stationarity_relative = std::max(r.stationarity_relative, su_norm / scale);
     }
 
     // Bounds on R^T z and complementarity with mu (positive: lower, negative: upper).
-    const Vector2 zs(x(0) - shift.x(), x(3) - shift.y());
-    const Vector2 local(cs * zs.x() + sn * zs.y(), -sn * zs.x() + cs * zs.y());  // R^T (z - shift)
+    const double zs[2] = {x[0] - shift.x(), x[3] - shift.y()};
+    const double local[2] = {cs * zs[0] + sn * zs[1], -sn * zs[0] + cs * zs[1]};  // R^T (z - shift)
+    probe += local[0] + local[1];
     for (int a = 0; a < 2; ++a) {
-      const double lo = q.zmp_min(a), hi = q.zmp_max(a), v = local(a);
-      r.bound_violation = std::max({r.bound_violation, lo - v, v - hi});
-      const double gap = mu(a) > 0.0 ? std::abs(v - lo) : mu(a) < 0.0 ? std::abs(hi - v) : 0.0;
-      const double m = std::abs(mu(a));
-      if (m > 0.0) {
+      const double lo = q.zmp_min(a), hi = q.zmp_max(a), v = local[a];
+      r.bound_violation = std::max(r.bound_violation, std::max(lo - v, v - hi));
+      if (mu[a] != 0.0) {
+        const double gap = mu[a] > 0.0 ? std::abs(v - lo) : std::abs(hi - v);
+        const double m = std::abs(mu[a]);
         r.complementarity = std::max(r.complementarity, m * gap);
         r.complementarity_relative = std::max(r.complementarity_relative, m * gap / std::max(1.0, m));
       }
     }
+    x_prev = x;
+    in = next;
   }
   // Stationarity in s_i, eq. (7.3): mu_i s_i + sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k) - nu_i
   // with e_k = z_k - zref_k - shift_k; one pass over the samples per footstep (O(N m), no
@@ -144,6 +164,7 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
     }
     const Vector2 si = s.footstep_shift.col(i), nu = s.footstep_multiplier.col(i);
     const Vector2 g = f.weight * si + sum - nu;
+    probe += g.sum() + si.sum();
     const double scale = std::max({1.0, f.weight * si.cwiseAbs().maxCoeff(), terms,
                                    nu.cwiseAbs().maxCoeff()});
     r.stationarity = std::max(r.stationarity, g.lpNorm<Eigen::Infinity>());
@@ -161,6 +182,10 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
     }
   }
   // NaN anywhere must not read as a small residual.
+  if (!std::isfinite(probe)) {
+    r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
+    r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
+  }
   auto poison = [](double& v) { if (std::isnan(v)) v = INFINITY; };
   poison(r.stationarity), poison(r.dynamics), poison(r.bound_violation);
   poison(r.complementarity), poison(r.stationarity_relative), poison(r.dynamics_relative);

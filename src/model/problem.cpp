@@ -1,5 +1,6 @@
 #include "zmpc/model/problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -94,6 +95,25 @@ bool check_footsteps(ProblemError& e, const Problem& p, const ProblemLimits& lim
   return true;
 }
 
+// Every check of one preview sample below at once, without branches on the way (check_problem
+// runs inside every solve): true when the sample is valid.
+inline bool sample_ok(const PreviewSample& q, const ProblemLimits& lim) {
+  const double m = lim.max_abs_coordinate;
+  const double a = q.T * q.T * q.T / 6.0, b = q.h * q.T;
+  bool ok = std::isfinite(q.T) & (q.T >= lim.min_T) & (q.T <= lim.max_T);
+  ok &= std::isfinite(q.h) & (q.h >= lim.min_h) & (q.h <= lim.max_h);
+  ok &= std::abs(a - b) > lim.min_relative_b1 * std::max(a, b);
+  ok &= std::isfinite(q.theta) & (std::abs(q.theta) <= m);
+  for (int k = 0; k < 2; ++k) {
+    const double lo = q.zmp_min(k), hi = q.zmp_max(k);
+    ok &= std::isfinite(q.zmp_ref(k)) & (std::abs(q.zmp_ref(k)) <= m);
+    ok &= (lo == -INFINITY) | (std::isfinite(lo) & (std::abs(lo) <= m));
+    ok &= (hi == INFINITY) | (std::isfinite(hi) & (std::abs(hi) <= m));
+    ok &= lo < hi;
+  }
+  return ok;
+}
+
 }  // namespace
 
 Vector2 FootstepVariable::world_shift(const Vector2& s) const {
@@ -138,6 +158,7 @@ ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
   static const char* const ref_names[2] = {"zmp_ref.x", "zmp_ref.y"};
   for (int i = 0; i < n; ++i) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(i)];
+    if (sample_ok(q, lim)) continue;  // the checks below, only to name what is wrong
     if (!check_range(e, i, "T", q.T, lim.min_T, lim.max_T, "must lie in [min_T, max_T] seconds") ||
         !check_range(e, i, "h", q.h, lim.min_h, lim.max_h,
                      "must lie in [min_h, max_h] (h = c^z / g, in s^2)") ||

@@ -263,13 +263,17 @@ void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
       else v = std::min(std::max(r, lo), hi);
       zbar(a) = v;
     }
-    const Vector6 free_motion = schur.stage(k - 1).dynamics.step(x, Vector2::Zero());
+    // The jerk that takes the ZMP from its free motion A x to z (eq. 4.1), then x = A x + B u.
     const SampleDynamics& d = schur.stage(k - 1).dynamics;
     const double cs = rot(0, k - 1), sn = rot(1, k - 1);
-    const Vector2 z(cs * zbar.x() - sn * zbar.y(), sn * zbar.x() + cs * zbar.y());
-    const Vector2 jerk((z.x() - free_motion(0)) / d.b1, (z.y() - free_motion(3)) / d.b1);
-    x = d.step(x, jerk);
-    u.col(k - 1) = jerk;
+    const double z[2] = {cs * zbar.x() - sn * zbar.y(), sn * zbar.x() + cs * zbar.y()};
+    for (int a = 0; a < 2; ++a) {
+      double* xa = x.data() + 3 * a;
+      const double f0 = xa[0] + d.T * xa[1] + d.a13 * xa[2], f1 = xa[1] + d.T * xa[2];
+      const double jerk = (z[a] - f0) / d.b1;
+      xa[0] = f0 + d.b1 * jerk, xa[1] = f1 + d.b2 * jerk, xa[2] += d.T * jerk;
+      u(a, k - 1) = jerk;
+    }
     cbar.col(k - 1) = x;
     cbar(0, k - 1) = zbar.x(), cbar(3, k - 1) = zbar.y();  // exactly on the chosen point
   }

@@ -25,9 +25,11 @@ struct ActiveSetSettings {
   double step_tolerance = 1e-13;
   /// Iterative refinement of each equality-constrained solve (eq. 5.9): at most this many
   /// extra Schur solves, stopping once the dynamics defect is below refinement_tolerance
-  /// (relative to the magnitude of its terms) or when a pass no longer halves it.
+  /// (relative to the magnitude of its terms) or when a pass no longer halves it. The
+  /// default is a tenth of accuracy_tolerance: on the paper's walk one solve leaves a median
+  /// 2.2e-12 (at most 1.5e-11), so most EQPs need no extra pass (docs/formulation.md 5.3).
   int refinement_steps = 8;
-  double refinement_tolerance = 1e-12;
+  double refinement_tolerance = 1e-11;
   /// A solve whose dynamics defect stays above this after refinement ends with
   /// numerical_failure instead of returning an inaccurate point as solved.
   double accuracy_tolerance = 1e-10;

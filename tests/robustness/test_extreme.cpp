@@ -186,8 +186,14 @@ void print(const char* family, const Tallies& t) {
 }
 
 // Every combination of the four weights in {1e-6, 1, 1e6} (w_acceleration also 0).
+// The sparse solvers work on S = E G^-1 E^T (eq. 5.5), whose conditioning grows with the
+// spread of G's diagonal, i.e. of the weights: beyond about 1e9 apart the assembled S is
+// numerically indefinite (eigenvalues -1e-16 relative, cond >= 1e15 even Jacobi-scaled,
+// docs/robustness.md Sec. 2), and a status is all that can be asked. Within 1e6 of each
+// other (10x the default weights' spread, w_zmp / w_acceleration = 1e5) both sparse solvers
+// must solve every combination, cold and warm/hot.
 TEST(Extreme, WeightsFrom1eMinus6To1e6) {
-  Tallies t;
+  Tallies t, narrow, medium, wide;
   const double values[] = {1e-6, 1.0, 1e6};
   for (double wz : values)
     for (double wv : values)
@@ -198,10 +204,30 @@ TEST(Extreme, WeightsFrom1eMinus6To1e6) {
           char what[96];
           std::snprintf(what, sizeof what, "weights zmp %g velocity %g acceleration %g jerk %g",
                         wz, wv, wa, wj);
-          check_all(make(w), what, t);
+          // w_acceleration = 0: the solvers' regularisation (ActiveSetSettings, 1e-3 of the
+          // smallest other weight) is the weight actually used.
+          const double acc = wa > 0.0 ? wa : 1e-3 * std::min({wz, wv, wj});
+          const double spread =
+              std::max({wz, wv, acc, wj}) / std::min({wz, wv, acc, wj});
+          Tallies one;
+          check_all(make(w), what, one);
+          Tallies& cls = spread <= 1.000001e6 ? narrow : spread <= 1.000001e9 ? medium : wide;
+          for (Tallies* sum : {&t, &cls}) {
+            sum->as.solved += one.as.solved, sum->as.other += one.as.other;
+            sum->ip.solved += one.ip.solved, sum->ip.other += one.ip.other;
+            sum->dense.solved += one.dense.solved, sum->dense.other += one.dense.other;
+          }
         }
   print("weights 1e-6..1e6", t);
+  print("  spread <= 1e6", narrow);
+  print("  spread 1e6..1e9", medium);
+  print("  spread > 1e9", wide);
   EXPECT_EQ(t.as.solved + t.as.other, 2 * 81);
+  EXPECT_GT(narrow.as.solved, 0);  // the class is not empty
+  EXPECT_EQ(narrow.as.other, 0);
+  EXPECT_EQ(narrow.ip.other, 0);
+  EXPECT_EQ(narrow.dense.other, 0);
+  EXPECT_EQ(t.dense.other, 0);  // the condensed Hessian copes with every combination
 }
 
 TEST(Extreme, SamplePeriodsFrom1msTo500ms) {

@@ -41,12 +41,14 @@ struct KnownFinding {
   const char* what;    ///< the check's text
 };
 inline constexpr KnownFinding kKnownFindings[] = {
-    // src/walking/scenario.cpp quotes YAML values verbatim, newlines included.
-    {"scenario", "error message of more than one line"},
     // Fixed, their reproducers kept in fuzz/regressions/solvers/ and replayed strictly by
     // FuzzCorpus.KnownFindingsAreFixed: the dense solver's unchecked "solved" (3a34a33), the
     // interior point's iteration_limit point off the dynamics (77bfbf8) and, after a warm
-    // start from a garbage guess, outside the bounds by 4.6e18 m (session 3).
+    // start from a garbage guess, outside the bounds by 4.6e18 m (session 3). Also fixed:
+    // the scenario reader's messages of more than one line (control characters are
+    // escaped now, session 3).
+    // None open: a placeholder that matches no target (an array cannot be empty).
+    {"(none)", ""},
 };
 
 inline bool is_known(const char* target, const char* what) {

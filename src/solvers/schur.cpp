@@ -37,95 +37,13 @@ void add_input(Matrix6& m, int o, const SampleDynamics& d, double du) {
     for (int c = r; c < 3; ++c) m(o + r, o + c) += du * b[r] * b[c];
 }
 
-// Small dense kernels on the S x S sub-block at offset o of 6x6 blocks: S = 3 for one axis
-// when x and y are decoupled, S = 6 when the rotation couples them (eq. 5.4).
-
-// In-place Cholesky of the symmetric sub-block (upper triangle read, lower written).
-template <int S>
-bool cholesky(Matrix6& m, int o) {
-  for (int j = 0; j < S; ++j) {
-    double d = m(o + j, o + j);
-    for (int k = 0; k < j; ++k) d -= m(o + j, o + k) * m(o + j, o + k);
-    if (!(d > 0.0) || !std::isfinite(d)) return false;
-    const double l = std::sqrt(d), inv = 1.0 / l;
-    m(o + j, o + j) = l;
-    for (int i = j + 1; i < S; ++i) {
-      double v = m(o + j, o + i);  // the upper triangle holds S_ij
-      for (int k = 0; k < j; ++k) v -= m(o + i, o + k) * m(o + j, o + k);
-      m(o + i, o + j) = v * inv;
-    }
-  }
-  for (int j = 0; j < S; ++j)
-    for (int i = 0; i < j; ++i) m(o + i, o + j) = 0.0;
-  return true;
-}
-
-// x := X L^-T, 6x6 (solve X L^T = B row by row), with the reciprocals of diag(L) given.
-void solve_right_transposed(const Matrix6& l, const Vector6& inv, Matrix6& x) {
-  for (int r = 0; r < 6; ++r) {
-    for (int j = 0; j < 6; ++j) {
-      double v = x(r, j);
-      for (int k = 0; k < j; ++k) v -= x(r, k) * l(j, k);
-      x(r, j) = v * inv(j);
-    }
-  }
-}
-
-// m -= X X^T on the sub-block (upper triangle only).
-template <int S>
-void subtract_outer(Matrix6& m, const Matrix6& x, int o) {
-  for (int r = 0; r < S; ++r)
-    for (int c = r; c < S; ++c) {
-      double v = 0.0;
-      for (int k = 0; k < S; ++k) v += x(o + r, o + k) * x(o + c, o + k);
-      m(o + r, o + c) -= v;
-    }
-}
-
-// b := L^-1 b and b := L^-T b on a 6-vector, with the reciprocals of diag(L) given.
-void forward(const Matrix6& l, const Vector6& inv, double* b) {
-  for (int i = 0; i < 6; ++i) {
-    double v = b[i];
-    for (int k = 0; k < i; ++k) v -= l(i, k) * b[k];
-    b[i] = v * inv(i);
-  }
-}
-
-void backward(const Matrix6& l, const Vector6& inv, double* b) {
-  for (int i = 5; i >= 0; --i) {
-    double v = b[i];
-    for (int k = i + 1; k < 6; ++k) v -= l(k, i) * b[k];
-    b[i] = v * inv(i);
-  }
-}
-
-template <int S>
-void multiply_subtract(const Matrix6& a, const double* x, double* b, int o) {  // b -= A x
-  for (int i = 0; i < S; ++i) {
-    double v = 0.0;
-    for (int k = 0; k < S; ++k) v += a(o + i, o + k) * x[o + k];
-    b[o + i] -= v;
-  }
-}
-
-template <int S>
-void multiply_transposed_subtract(const Matrix6& a, const double* x, double* b, int o) {
-  for (int i = 0; i < S; ++i) {  // b -= A^T x
-    double v = 0.0;
-    for (int k = 0; k < S; ++k) v += a(o + k, o + i) * x[o + k];
-    b[o + i] -= v;
-  }
-}
-
 }  // namespace
 
 void BlockTridiagonalSchur::reserve(int max_blocks) {
   const std::size_t n = static_cast<std::size_t>(max_blocks);
   stages_.resize(n);
   rows_.resize(n);
-  l_diag_.resize(n);
-  l_sub_.resize(n);
-  l_inv_diag_.resize(n);
+  coupled_rows_.resize(n);
   coupled_.assign(n, 0);
 }
 
@@ -178,6 +96,14 @@ using Pair = Eigen::Array2d;
 #define ZMPC_FLATTEN __attribute__((flatten))
 #else
 #define ZMPC_FLATTEN
+#endif
+// The 6x6 loops of the coupled rows, unrolled (their bounds are constants or loop indices).
+#if defined(__clang__)
+#define ZMPC_UNROLL _Pragma("unroll")
+#elif defined(__GNUC__)
+#define ZMPC_UNROLL _Pragma("GCC unroll 8")
+#else
+#define ZMPC_UNROLL
 #endif
 
 Pair load_pair(const double* b, int j) { return Pair(b[j], b[j + 3]); }
@@ -250,30 +176,175 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
   return true;
 }
 
-// A coupled block row (full 6x6, eq. 5.6). Its predecessor may be decoupled (the first
-// coupled row): then L_{i,i-1} L_{i,i-1}^T = K_{i,i-1} S_{i,i-1}^T, block diagonal.
-bool BlockTridiagonalSchur::factor_coupled(int i) {
-  Matrix6 m = diagonal_block(i);
-  if (i > 0) {
-    if (coupled_[static_cast<std::size_t>(i - 1)]) {
-      subtract_outer<6>(m, l_sub_[static_cast<std::size_t>(i - 1)], 0);
-    } else {  // Q_i of the last decoupled row (block diagonal)
-      const Pair* q = rows_[static_cast<std::size_t>(i - 1)].q_next;
+namespace {
+// Index of (r, c), r <= c, in a 6x6 upper triangle stored row by row.
+constexpr int up(int r, int c) { return r * 6 - r * (r - 1) / 2 + c - r; }
+// The first nonzero column of each row of G (eq. 5.13), and so of Y = G L^-T.
+constexpr int kGFirst[6] = {0, 1, 2, 0, 4, 5};
+
+// out = M^-1 z by L y = z, y := diag(rd) y, L^T out = y (eq. 5.14, 5.15) on pairs of entries
+// (0 1, 2 3, 4 5), column by column; L is unit lower, so no divisions.
+inline double lane(const Pair* v, int k) { return v[k / 2](k % 2); }
+
+ZMPC_FLATTEN inline void apply_m_inv(const Pair* ll, const Pair* lt, const Pair* rd,
+                                     const Pair* z, Pair* out) {
+  Pair y[3] = {z[0], z[1], z[2]};
+  int n = 0;
+  ZMPC_UNROLL
+  for (int k = 0; k < 5; ++k) {  // y_k is final: eliminate it below
+    const double yk = lane(y, k);
+    ZMPC_UNROLL
+    for (int p = (k + 1) / 2; p < 3; ++p) y[p] -= ll[n++] * yk;
+  }
+  ZMPC_UNROLL
+  for (int p = 0; p < 3; ++p) out[p] = y[p] * rd[p];
+  n = 0;
+  ZMPC_UNROLL
+  for (int k = 5; k > 0; --k) {  // out_k is final: eliminate it above
+    const double ok = lane(out, k);
+    ZMPC_UNROLL
+    for (int p = 0; p <= (k - 1) / 2; ++p) out[p] -= lt[n++] * ok;
+  }
+}
+
+// out += G w and out = G^T x with the 14 nonzeros of G (eq. 5.13), on pairs (0 1, 2 3, 4 5).
+inline void add_g_times(const double* g, const Pair* w, Pair* out) {
+  const double w0 = w[0](0), w1 = w[0](1), w2 = w[1](0), w3 = w[1](1), w4 = w[2](0),
+               w5 = w[2](1);
+  out[0] += Pair(g[0] * w0 + g[1] * w1 + g[2] * w2 + g[6] * w3, g[3] * w1 + g[4] * w2);
+  out[1] += Pair(g[5] * w2, g[6] * w0 + g[7] * w3 + g[8] * w4 + g[9] * w5);
+  out[2] += Pair(g[10] * w4 + g[11] * w5, g[12] * w5);
+}
+
+inline void g_transposed_times(const double* g, const Pair* x, Pair* out) {
+  const double x0 = x[0](0), x1 = x[0](1), x2 = x[1](0), x3 = x[1](1), x4 = x[2](0),
+               x5 = x[2](1);
+  out[0] = Pair(g[0] * x0 + g[6] * x3, g[1] * x0 + g[3] * x1);
+  out[1] = Pair(g[2] * x0 + g[4] * x1 + g[5] * x2, g[6] * x0 + g[7] * x3);
+  out[2] = Pair(g[8] * x3 + g[10] * x4, g[9] * x3 + g[11] * x4 + g[12] * x5);
+}
+}  // namespace
+
+// A coupled block row (eq. 5.12-5.14): the 6x6 pivot M_i = S_ii - Q_i and its LDL^T, kept as
+// L and 1/d; G_{i+1} = A_{i+1} W_{i+1} = -S_{i+1,i} (14 nonzeros) and, with
+// Y = G L^-T, Q_{i+1} = G M_i^-1 G^T = Y diag(1/d) Y^T. Its predecessor may be decoupled (the
+// first coupled row): then Q_i is block diagonal (the decoupled row's q_next).
+ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
+  const std::size_t ui = static_cast<std::size_t>(i);
+  const SchurStage& s = stage(i);
+  const SampleDynamics& d = s.dynamics;
+  const RotatedWeights w = rotated(s);
+  const double T = d.T, a13 = d.a13, b1 = d.b1, b2 = d.b2;
+  // S_ii = W_{i+1} + du B B^T + A_i W_i A_i^T (eq. 5.5), upper triangle of a full array.
+  double m[6][6];
+  {
+    const double p[2] = {w.zx, w.zy}, v[2] = {w.vx, w.vy}, a[2] = {w.ax, w.ay};
+    const double du[2] = {s.d_jerk(0), s.d_jerk(1)};
+    double pp[2] = {0.0, 0.0}, pv[2] = {0.0, 0.0}, pa[2] = {0.0, 0.0}, pxy = 0.0;
+    if (i > 0) {
+      const RotatedWeights q = rotated(stage(i - 1));
+      pp[0] = q.zx, pp[1] = q.zy, pv[0] = q.vx, pv[1] = q.vy, pa[0] = q.ax, pa[1] = q.ay;
+      pxy = q.zxy;
+    }
+    ZMPC_UNROLL
+    for (int ax = 0; ax < 2; ++ax) {
+      const int o = 3 * ax;
+      m[o][o] = p[ax] + du[ax] * (b1 * b1) + pp[ax] + (T * T) * pv[ax] + (a13 * a13) * pa[ax];
+      m[o][o + 1] = du[ax] * (b1 * b2) + T * pv[ax] + (a13 * T) * pa[ax];
+      m[o][o + 2] = du[ax] * (b1 * T) + a13 * pa[ax];
+      m[o + 1][o + 1] = v[ax] + du[ax] * (b2 * b2) + pv[ax] + (T * T) * pa[ax];
+      m[o + 1][o + 2] = du[ax] * (b2 * T) + T * pa[ax];
+      m[o + 2][o + 2] = a[ax] + du[ax] * (T * T) + pa[ax];
+    }
+    m[0][3] = w.zxy + pxy;  // A e1 = e1: the coupling passes A unchanged
+    m[0][4] = m[0][5] = m[1][3] = m[1][4] = m[1][5] = m[2][3] = m[2][4] = m[2][5] = 0.0;
+  }
+  if (i > 0) {  // - Q_i
+    if (coupled_[ui - 1]) {
+      const double* q = coupled_rows_[ui - 1].q_next;
+      ZMPC_UNROLL
+      for (int r = 0; r < 6; ++r)
+        ZMPC_UNROLL
+        for (int c = r; c < 6; ++c) m[r][c] -= q[up(r, c)];
+    } else {
+      const Pair* q = rows_[ui - 1].q_next;
+      ZMPC_UNROLL
       for (int ax = 0; ax < 2; ++ax) {
         const int o = 3 * ax;
-        m(o, o) -= q[0](ax), m(o, o + 1) -= q[1](ax), m(o, o + 2) -= q[2](ax);
-        m(o + 1, o + 1) -= q[3](ax), m(o + 1, o + 2) -= q[4](ax), m(o + 2, o + 2) -= q[5](ax);
+        m[o][o] -= q[0](ax), m[o][o + 1] -= q[1](ax), m[o][o + 2] -= q[2](ax);
+        m[o + 1][o + 1] -= q[3](ax), m[o + 1][o + 2] -= q[4](ax), m[o + 2][o + 2] -= q[5](ax);
       }
     }
   }
-  if (!cholesky<6>(m, 0)) return false;
-  const Vector6 inv = m.diagonal().cwiseInverse();
-  l_diag_[static_cast<std::size_t>(i)] = m;
-  l_inv_diag_[static_cast<std::size_t>(i)] = inv;
-  if (i + 1 < n_) {  // L_{i+1,i} = S_{i+1,i} L_ii^-T
-    Matrix6 x = subdiagonal_block(i);
-    solve_right_transposed(m, inv, x);
-    l_sub_[static_cast<std::size_t>(i)] = x;
+  // M_i = L diag(d) L^T, L unit lower (eq. 5.14); M_i > 0 iff every d > 0.
+  CoupledRow& row = coupled_rows_[ui];
+  double l[6][6], dd[6], rd[6];
+  ZMPC_UNROLL
+  for (int j = 0; j < 6; ++j) {
+    double t[6], dj = m[j][j];
+    ZMPC_UNROLL
+    for (int k = 0; k < j; ++k) t[k] = l[j][k] * dd[k], dj -= l[j][k] * t[k];
+    if (!(dj > 0.0) || !(dj < INFINITY)) return false;
+    dd[j] = dj, rd[j] = 1.0 / dj;
+    ZMPC_UNROLL
+    for (int r = j + 1; r < 6; ++r) {
+      double v = m[j][r];
+      ZMPC_UNROLL
+      for (int k = 0; k < j; ++k) v -= l[r][k] * t[k];
+      l[r][j] = v * rd[j];
+    }
+  }
+  {  // L and L^T by pairs of rows, in the order apply_m_inv reads them
+    const auto entry = [&l](int r, int k) { return r > k ? l[r][k] : 0.0; };
+    int n = 0;
+    ZMPC_UNROLL
+    for (int k = 0; k < 5; ++k)
+      ZMPC_UNROLL
+      for (int p = (k + 1) / 2; p < 3; ++p) row.ll[n++] = Pair(entry(2 * p, k), entry(2 * p + 1, k));
+    n = 0;
+    ZMPC_UNROLL
+    for (int k = 5; k > 0; --k)
+      ZMPC_UNROLL
+      for (int p = 0; p <= (k - 1) / 2; ++p)
+        row.lt[n++] = Pair(entry(k, 2 * p), entry(k, 2 * p + 1));
+    row.rd[0] = Pair(rd[0], rd[1]), row.rd[1] = Pair(rd[2], rd[3]), row.rd[2] = Pair(rd[4], rd[5]);
+  }
+  if (i + 1 < n_) {
+    // G = A_{i+1} W_{i+1} (eq. 5.13): per axis [p, T' v, a13' a; 0, v, T' a; 0, 0, a], and
+    // W's x-y entry at (0, 3) and (3, 0).
+    const SampleDynamics& dn = stage(i + 1).dynamics;
+    const double tn = dn.T, sn = dn.a13;
+    double* g = row.g;
+    g[0] = w.zx, g[1] = tn * w.vx, g[2] = sn * w.ax, g[3] = w.vx, g[4] = tn * w.ax;
+    g[5] = w.ax, g[6] = w.zxy, g[7] = w.zy, g[8] = tn * w.vy, g[9] = sn * w.ay;
+    g[10] = w.vy, g[11] = tn * w.ay, g[12] = w.ay;
+    // Rows of G as dense 6-vectors (their zeros are skipped below by kGFirst and by hand).
+    const double gr[6][6] = {{g[0], g[1], g[2], g[6], 0.0, 0.0}, {0.0, g[3], g[4], 0.0, 0.0, 0.0},
+                             {0.0, 0.0, g[5], 0.0, 0.0, 0.0},   {g[6], 0.0, 0.0, g[7], g[8], g[9]},
+                             {0.0, 0.0, 0.0, 0.0, g[10], g[11]}, {0.0, 0.0, 0.0, 0.0, 0.0, g[12]}};
+    // Y = G L^-T (Y L^T = G by forward substitution, row by row): zero for c < kGFirst[r],
+    // and Yd = Y diag(rd).
+    double y[6][6], yd[6][6];
+    ZMPC_UNROLL
+    for (int r = 0; r < 6; ++r)
+      ZMPC_UNROLL
+      for (int c = kGFirst[r]; c < 6; ++c) {
+        double v = gr[r][c];
+        ZMPC_UNROLL
+        for (int k = kGFirst[r]; k < c; ++k) v -= y[r][k] * l[c][k];
+        y[r][c] = v, yd[r][c] = v * rd[c];
+      }
+    double* q = row.q_next;  // Q_{i+1} = Yd Y^T, upper triangle
+    ZMPC_UNROLL
+    for (int r = 0; r < 6; ++r)
+      ZMPC_UNROLL
+      for (int c = r; c < 6; ++c) {
+        const int k0 = kGFirst[r] > kGFirst[c] ? kGFirst[r] : kGFirst[c];
+        double v = 0.0;
+        ZMPC_UNROLL
+        for (int k = k0; k < 6; ++k) v += yd[r][k] * y[c][k];
+        q[up(r, c)] = v;
+      }
   }
   return true;
 }
@@ -293,8 +364,9 @@ bool BlockTridiagonalSchur::factor(int first) {
   return true;
 }
 
-// S x = b by S = K M K^T on the decoupled rows (K z = b, w = M^-1 z, K^T x = w: each step
-// one 3x3 product on the critical path, no divisions) and by L L^T on the coupled ones.
+// S x = b by S = K M K^T (K z = b, w = M^-1 z, K^T x = w; eq. 5.15): on the decoupled rows
+// each step one 3x3 product per axis on the critical path, on the coupled rows one 6x6
+// product; no divisions.
 ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   const int c = first_coupled_ < n_ ? first_coupled_ : n_;
   Pair z0 = Pair::Zero(), z1 = Pair::Zero(), z2 = Pair::Zero();  // z of the previous row
@@ -313,24 +385,40 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     store_pair(bi, 1, mi[1] * y0 + mi[3] * y1 + mi[4] * y2);
     store_pair(bi, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
   }
-  for (int i = c; i < n_; ++i) {  // forward over the coupled rows: L y = b
+  // The coupled rows by pairs of entries (0 1, 2 3, 4 5): b's columns are contiguous.
+  Pair wp[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};  // w of the previous coupled row
+  for (int i = c; i < n_; ++i) {  // forward over the coupled rows: K z = b, w = M^-1 z
     const std::size_t ui = static_cast<std::size_t>(i);
     double* bi = b.col(i).data();
-    if (i > 0 && i == c) {  // L_{c,c-1} y_{c-1} = K_{c,c-1} z_{c-1}
+    Pair z[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
+    if (i > 0 && i == c) {  // K_{c,c-1} of the last decoupled row, per axis
       const Pair* k = rows_[ui - 1].k;
-      store_pair(bi, 0, load_pair(bi, 0) - (k[0] * z0 + k[1] * z1 + k[2] * z2));
-      store_pair(bi, 1, load_pair(bi, 1) - (k[3] * z0 + k[4] * z1 + k[5] * z2));
-      store_pair(bi, 2, load_pair(bi, 2) - (k[6] * z0 + k[7] * z1 + k[8] * z2));
-    } else if (i > 0) {
-      multiply_subtract<6>(l_sub_[ui - 1], b.col(i - 1).data(), bi, 0);
+      const Pair y0 = k[0] * z0 + k[1] * z1 + k[2] * z2;
+      const Pair y1 = k[3] * z0 + k[4] * z1 + k[5] * z2;
+      const Pair y2 = k[6] * z0 + k[7] * z1 + k[8] * z2;
+      z[0] -= Pair(y0(0), y1(0)), z[1] -= Pair(y2(0), y0(1)), z[2] -= Pair(y1(1), y2(1));
+    } else if (i > 0) {  // - K_{i,i-1} z_{i-1} = G_i M_{i-1}^-1 z_{i-1} = G_i w_{i-1}
+      add_g_times(coupled_rows_[ui - 1].g, wp, z);
     }
-    forward(l_diag_[ui], l_inv_diag_[ui], bi);
+    const CoupledRow& row = coupled_rows_[ui];
+    apply_m_inv(row.ll, row.lt, row.rd, z, wp);
+    ZMPC_UNROLL
+    for (int p = 0; p < 3; ++p) bi[2 * p] = wp[p](0), bi[2 * p + 1] = wp[p](1);
   }
-  for (int i = n_ - 1; i >= c; --i) {  // backward over the coupled rows: L^T x = y
-    const std::size_t ui = static_cast<std::size_t>(i);
+  Pair xn[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};  // x of the next coupled row
+  for (int i = n_ - 1; i >= c; --i) {  // backward: x = w - K^T x' = w + M^-1 G^T x'
     double* bi = b.col(i).data();
-    if (i + 1 < n_) multiply_transposed_subtract<6>(l_sub_[ui], b.col(i + 1).data(), bi, 0);
-    backward(l_diag_[ui], l_inv_diag_[ui], bi);
+    Pair x[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
+    if (i + 1 < n_) {
+      const CoupledRow& row = coupled_rows_[static_cast<std::size_t>(i)];
+      Pair t[3], v[3];
+      g_transposed_times(row.g, xn, t);
+      apply_m_inv(row.ll, row.lt, row.rd, t, v);
+      ZMPC_UNROLL
+      for (int p = 0; p < 3; ++p) x[p] += v[p];
+    }
+    ZMPC_UNROLL
+    for (int p = 0; p < 3; ++p) bi[2 * p] = x[p](0), bi[2 * p + 1] = x[p](1), xn[p] = x[p];
   }
   Pair x0 = Pair::Zero(), x1 = Pair::Zero(), x2 = Pair::Zero();  // x of the next row
   if (c < n_ && c > 0) {
@@ -351,6 +439,25 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   }
 }
 
+Matrix6 BlockTridiagonalSchur::q_block(int i) const {
+  Matrix6 q = Matrix6::Zero();
+  if (i == 0) return q;
+  const std::size_t up_row = static_cast<std::size_t>(i - 1);
+  if (coupled_[up_row]) {
+    for (int r = 0; r < 6; ++r)
+      for (int c = r; c < 6; ++c) q(r, c) = q(c, r) = coupled_rows_[up_row].q_next[up(r, c)];
+    return q;
+  }
+  const Pair* p = rows_[up_row].q_next;
+  for (int ax = 0; ax < 2; ++ax) {
+    const int o = 3 * ax;
+    const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) q(o + r, o + c) = p[idx[r][c]](ax);
+  }
+  return q;
+}
+
 Eigen::MatrixXd BlockTridiagonalSchur::dense_matrix() const {
   Eigen::MatrixXd s = Eigen::MatrixXd::Zero(6 * n_, 6 * n_);
   for (int i = 0; i < n_; ++i) {
@@ -364,13 +471,27 @@ Eigen::MatrixXd BlockTridiagonalSchur::dense_matrix() const {
 }
 
 Eigen::MatrixXd BlockTridiagonalSchur::dense_factor() const {
-  // Decoupled rows: L_ii = chol(M_i) per axis and L_{i+1,i} = K_{i+1,i} L_ii.
+  // L_ii = chol(M_i) (per axis on decoupled rows) and L_{i+1,i} = K_{i+1,i} L_ii.
   Eigen::MatrixXd l = Eigen::MatrixXd::Zero(6 * n_, 6 * n_);
   for (int i = 0; i < n_; ++i) {
     const std::size_t ui = static_cast<std::size_t>(i);
-    if (coupled_[ui]) {
-      l.block<6, 6>(6 * i, 6 * i) = l_diag_[ui];
-      if (i + 1 < n_) l.block<6, 6>(6 * (i + 1), 6 * i) = l_sub_[ui];
+    if (coupled_[ui]) {  // L_ii = chol(M_i), M_i = S_ii - Q_i (eq. 5.12)
+      const Matrix6 m = diagonal_block(i) - q_block(i);
+      const Matrix6 li = m.llt().matrixL();
+      l.block<6, 6>(6 * i, 6 * i) = li;
+      if (i + 1 < n_) {  // L_{i+1,i} = -G_{i+1} L_ii^-T with the stored G
+        const CoupledRow& row = coupled_rows_[ui];
+        Matrix6 g = Matrix6::Zero();
+        for (int r = 0; r < 6; ++r) {  // column r of G
+          Pair unit[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};
+          Pair gw[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};
+          unit[r / 2](r % 2) = 1.0;
+          add_g_times(row.g, unit, gw);
+          for (int k = 0; k < 6; ++k) g(k, r) = lane(gw, k);
+        }
+        l.block<6, 6>(6 * (i + 1), 6 * i) =
+            -li.triangularView<Eigen::Lower>().solve(g.transpose()).transpose();
+      }
       continue;
     }
     const DecoupledRow& row = rows_[ui];

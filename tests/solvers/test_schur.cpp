@@ -1,6 +1,8 @@
 // The block-tridiagonal Schur complement and its factorisation, block by block against dense
 // Eigen: S against E D E^T assembled from the dynamics, L against Eigen's LLT, and the
 // partial refactorisation after one sample's weights change (the update / downdate).
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -175,7 +177,11 @@ void expect_matches_dense(const BlockTridiagonalSchur& s, std::mt19937_64& rng,
   s.solve(x);
   const Eigen::Map<const Eigen::VectorXd> xv(x.data(), 6 * n), bv(b.data(), 6 * n);
   const Eigen::VectorXd x_ref = llt.solve(bv);
-  EXPECT_LT((dense * xv - bv).norm() / bv.norm(), 1e-9) << what;
+  // The residual within 1e-9, or (S of walking weights, e.g. SchurCoupled: Eigen's own LLT
+  // leaves 1.08e-9 at N = 75) within twice that of the dense LLT on the same right-hand side.
+  const double ref_residual = (dense * x_ref - bv).norm() / bv.norm();
+  EXPECT_LT((dense * xv - bv).norm() / bv.norm(), std::max(1e-9, 2.0 * ref_residual))
+      << what << ", LLT's own: " << ref_residual;
   EXPECT_LT((xv - x_ref).norm() / x_ref.norm(), 1e-9) << what;
 }
 
@@ -270,6 +276,130 @@ TEST_P(SchurDecoupled, CouplingFromOneRowOn) {
 }
 
 INSTANTIATE_TEST_SUITE_P(N, SchurDecoupled, ::testing::Values(1, 2, 3, 10, 75, 200));
+
+// Coupled block rows (eq. 5.12-5.15): from block row `first` on, every sample has a rotated
+// rectangle (theta away from multiples of pi/2) and x/y ZMP weights that differ: one component
+// fixed on a random axis, or interior-point-like unequal weights. Rows before `first` are
+// decoupled (theta = 0). Walking-like (paper) weights when `paper_weights`, else random ones.
+void make_coupled(BlockTridiagonalSchur& s, int n, int first, std::mt19937_64& rng,
+                  bool paper_weights) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  randomise(s, n, rng, 0.0);
+  for (int i = 0; i < n; ++i) {
+    SchurStage& st = s.stage(i);
+    if (paper_weights) {
+      st.d_state << 1 / 2000.0, 1 / 150.0, 1 / 0.02, 1 / 2000.0, 1 / 150.0, 1 / 0.02;
+      st.d_jerk.setConstant(1.0);
+    }
+    if (i < first) {
+      st.cos_theta = 1.0, st.sin_theta = 0.0;
+      if (u(rng) < 0.3) st.d_state(u(rng) < 0.5 ? 0 : 3) = 0.0;
+      continue;
+    }
+    const double theta = (0.05 + 1.47 * u(rng)) * (u(rng) < 0.5 ? 1.0 : -1.0) +
+                         1.5707963267948966 * std::floor(4.0 * u(rng));
+    st.cos_theta = std::cos(theta), st.sin_theta = std::sin(theta);
+    const int axis = u(rng) < 0.5 ? 0 : 3;
+    if (u(rng) < 0.8) st.d_state(axis) = 0.0;  // one component fixed
+    else st.d_state(axis) *= 0.01 + 0.5 * u(rng);  // unequal (interior point)
+  }
+}
+
+// Every block row from `first` on has x-y entries in L_ii (the coupled path ran), none before.
+void expect_coupled_from(const BlockTridiagonalSchur& s, int first, const std::string& what) {
+  const Eigen::MatrixXd l = s.dense_factor();
+  for (int i = 0; i < s.size(); ++i) {
+    const double xy = l.block<3, 3>(6 * i + 3, 6 * i).norm();
+    if (i < first) EXPECT_EQ(xy, 0.0) << what << ", row " << i;
+    else EXPECT_GT(xy, 0.0) << what << ", row " << i;
+  }
+}
+
+class SchurCoupled : public ::testing::TestWithParam<int> {};
+
+// Every kernel of the coupled rows (S_ii, Q, M^-1, K, the solve) against dense Eigen, with the
+// coupling starting at row 0, 1, the middle and the last row (the first coupled row takes Q
+// from a decoupled one), random and walking weights.
+TEST_P(SchurCoupled, MatchesDense) {
+  const int n = GetParam();
+  for (const int first : {0, 1, n / 2, n - 1}) {
+    if (first >= n) continue;
+    for (const bool paper : {false, true}) {
+      std::mt19937_64 rng(7000 + 10 * n + first + (paper ? 5 : 0));
+      BlockTridiagonalSchur s;
+      make_coupled(s, n, first, rng, paper);
+      ASSERT_TRUE(s.factor());
+      const std::string what = "first " + std::to_string(first) + (paper ? " paper" : "");
+      expect_coupled_from(s, first, what);
+      expect_matches_dense(s, rng, what);
+    }
+  }
+}
+
+// Partial refactorisation from any row of the coupled region, and from rows that move the
+// boundary, equals a fresh full factorisation of the same stages: the factor and the solve.
+TEST_P(SchurCoupled, PartialRefactorEqualsFresh) {
+  const int n = GetParam();
+  std::mt19937_64 rng(8000 + n);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  BlockTridiagonalSchur s;
+  make_coupled(s, n, n / 3, rng, false);
+  ASSERT_TRUE(s.factor());
+  for (int change = 0; change < 10; ++change) {
+    const int j = pick(rng);
+    SchurStage& st = s.stage(j);
+    switch (change % 3) {
+      case 0:  // toggle a component (an update or downdate), the rotation stays
+        st.d_state(change % 2 == 0 ? 0 : 3) = st.d_state(change % 2 == 0 ? 0 : 3) == 0.0
+                                                  ? 1.0 / 2000.0 : 0.0;
+        break;
+      case 1:  // decouple the row: x and y weights equal
+        st.d_state(0) = st.d_state(3) = 1.0 / 1500.0;
+        break;
+      default:  // couple it: y fixed
+        st.d_state(0) = 1.0 / 1500.0, st.d_state(3) = 0.0;
+        break;
+    }
+    ASSERT_TRUE(s.factor(j));
+    BlockTridiagonalSchur fresh;
+    fresh.reserve(n);
+    fresh.set_size(n);
+    for (int i = 0; i < n; ++i) fresh.stage(i) = s.stage(i);
+    ASSERT_TRUE(fresh.factor());
+    const std::string what = "change " + std::to_string(change) + " at " + std::to_string(j);
+    EXPECT_LT(relative_error(s.dense_factor(), fresh.dense_factor()), 1e-14) << what;
+    Matrix6X b(6, n);
+    for (int i = 0; i < b.size(); ++i) b.data()[i] = u(rng);
+    Matrix6X x = b, x_fresh = b;
+    s.solve(x);
+    fresh.solve(x_fresh);
+    EXPECT_LT(relative_error(x, x_fresh), 1e-14) << what;
+    if (n <= 75 || change % 5 == 0) expect_matches_dense(s, rng, what);  // 1200^2 LLTs
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(N, SchurCoupled, ::testing::Values(1, 2, 3, 10, 75, 200));
+
+// A coupled row that is not positive definite, or NaN/inf in a coupled stage, is reported.
+TEST(Schur, CoupledReportsIndefiniteAndNonFinite) {
+  for (const double bad : {-1.0, std::nan(""), static_cast<double>(INFINITY)}) {
+    std::mt19937_64 rng(10);
+    BlockTridiagonalSchur s;
+    make_coupled(s, 6, 0, rng, false);
+    ASSERT_TRUE(s.factor());
+    if (bad < 0.0) {  // row 3 loses its jerk and cbar columns: indefinite
+      s.stage(2).d_state.setZero();
+      s.stage(3).d_jerk.setZero();
+      s.stage(3).d_state.setZero();
+      s.stage(2).d_jerk.setZero();  // the rows stay coupled (from row 0 on)
+    } else {
+      s.stage(3).d_state(4) = bad;
+    }
+    EXPECT_FALSE(s.factor(2)) << bad;
+    EXPECT_FALSE(s.factor()) << bad;
+  }
+}
 
 TEST(Schur, AllZmpFixedStaysPositiveDefinite) {
   // Even with every ZMP fixed, the jerk columns keep E_F full row rank (eq. 5.4).

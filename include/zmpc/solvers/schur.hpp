@@ -6,7 +6,8 @@
 // Block rows where x and y are decoupled (eq. 5.4) are kept as S = K M K^T, the same
 // factorisation with M_i = L_ii L_ii^T and K_{i+1,i} = L_{i+1,i} L_ii^-1, both axes at once
 // (two-lane arithmetic): the solve then needs no divisions and one 3x3 product per row and pass
-// on its critical path. Coupled rows keep the 6x6 L.
+// on its critical path. Coupled rows use the same form with 6x6 blocks (eq. 5.12-5.15): M_i^-1
+// as its LDL^T factors, K_{i+1,i} through the sparse S_{i+1,i}; no divisions in the solve.
 //
 // Block row i = 0..N-1 is the dynamics from sample i to i+1. Stage i holds what enters
 // it: the dynamics of that interval, the rotation of sample i+1, and the diagonal D of the
@@ -58,7 +59,6 @@ class BlockTridiagonalSchur {
   Matrix6 subdiagonal_block(int i) const;
 
  private:
-  using Blocks = std::vector<Matrix6, Eigen::aligned_allocator<Matrix6>>;
   using Pair = Eigen::Array2d;  ///< one entry of the x axis' 3x3 block and of the y axis'
   /// A decoupled block row of S = K M K^T (eq. 5.6 rewritten: M = blockdiag(M_i), the
   /// pivots M_i = L_ii L_ii^T; K unit block lower bidiagonal, K_{i+1,i} = S_{i+1,i} M_i^-1
@@ -70,16 +70,28 @@ class BlockTridiagonalSchur {
     Pair q_next[6];  ///< Q_{i+1} = K_{i+1,i} M_i K_{i+1,i}^T, upper triangle (i + 1 < N)
     Pair w[3];       ///< W_{i+1} = diag(zbar, cdot, cddot) of stage i's D
   };
+  /// A coupled block row of S = K M K^T with 6x6 blocks (eq. 5.12): the dense pivot
+  /// M_i = S_ii - Q_i = L diag(d) L^T (eq. 5.14) and the sparse G_{i+1} = -S_{i+1,i},
+  /// K_{i+1,i} = -G_{i+1} M_i^-1 (eq. 5.13), never formed. Indices 0..5 = (zbar_x, cd_x,
+  /// cdd_x, zbar_y, cd_y, cdd_y) of the world-frame multipliers.
+  struct CoupledRow {
+    /// L of M_i = L diag(d) L^T (unit lower) by pairs of rows (0 1, 2 3, 4 5): the nonzero
+    /// pairs of its strictly lower columns 0..4, then of L^T's columns 5..1 (eq. 5.14-5.15).
+    Pair ll[9], lt[9];
+    Pair rd[3];         ///< 1 / d of M_i = L diag(d) L^T, by the same pairs
+    double g[13];       ///< G_{i+1}: zx, T'vx, a13'ax, vx, T'ax, ax, xy, zy, ... (i + 1 < N)
+    double q_next[21];  ///< Q_{i+1} = G_{i+1} M_i^-1 G_{i+1}^T, upper triangle row by row
+  };
   bool factor_decoupled(int i);
   bool factor_coupled(int i);
+  /// Q_i of block row i - 1 as a full 6x6 (tests only).
+  Matrix6 q_block(int i) const;
   int n_ = 0;
   /// First coupled block row (N if none): coupling, once there, stays (eq. 5.4).
   int first_coupled_ = 0;
   std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> stages_;
   std::vector<DecoupledRow, Eigen::aligned_allocator<DecoupledRow>> rows_;
-  Blocks l_diag_;  ///< coupled rows: L_ii, lower triangular
-  Blocks l_sub_;   ///< coupled rows: L_{i+1,i}
-  std::vector<Vector6, Eigen::aligned_allocator<Vector6>> l_inv_diag_;  ///< 1 / diag(L_ii)
+  std::vector<CoupledRow, Eigen::aligned_allocator<CoupledRow>> coupled_rows_;
   /// Whether block row i (and so every later one) couples x and y; 0 rows are factored
   /// as two 3x3 problems, one per axis (eq. 5.4).
   std::vector<char> coupled_;

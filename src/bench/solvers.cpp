@@ -36,8 +36,8 @@ class Dense : public Cold<DenseSolver> {
 };
 
 /// The exact active set hot-started as walking::WalkSimulation does (docs/walking.md,
-/// Sec. 6.2): the previous QP's active set and solution, shifted by the number of samples
-/// that best matches the old sample times to the new ones.
+/// Sec. 6.2): the previous QP's active set and solution, each new sample taking the old one
+/// nearest in time (walking::match_samples).
 class HotActiveSet : public BenchSolver {
  public:
   HotActiveSet(int max_samples, const ActiveSetSettings& settings)
@@ -47,15 +47,14 @@ class HotActiveSet : public BenchSolver {
     use_guess_ = have_previous_ && previous_times_.size() == qp.times.size();
     if (!use_guess_) return;
     const int n = qp.problem.size();
-    int elapsed = 0;
-    while (elapsed < n && previous_times_[static_cast<std::size_t>(elapsed)] <= qp.t) ++elapsed;
-    const int shift = walking::best_shift(previous_times_, qp.times, elapsed + 1);
+    walking::match_samples(previous_times_, qp.times, from_);
     guess_ = solver_.active_set();
-    guess_.shift(shift, n);
+    guess_.remap(from_);
     const Solution& old = solver_.solution();
     guess_solution_.resize(n);
     for (int k = 0; k < n; ++k) {
-      const int from = std::min(k + shift, n - 1);
+      const int f = from_[static_cast<std::size_t>(k)];
+      const int from = f < 0 ? old.size() - 1 : f;
       guess_solution_.jerk.col(k) = old.jerk.col(from);
       guess_solution_.state.col(k) = old.state.col(from);
       guess_solution_.dynamics_multiplier.col(k) = old.dynamics_multiplier.col(from);
@@ -76,6 +75,7 @@ class HotActiveSet : public BenchSolver {
   ActiveSetSolver solver_;
   bool have_previous_ = false, use_guess_ = false;
   std::vector<Tick> previous_times_;
+  std::vector<int> from_;
   ActiveSet guess_;
   Solution guess_solution_;
 };
@@ -87,6 +87,11 @@ std::function<std::unique_ptr<BenchSolver>(int)> maker(const Settings& settings)
   };
 }
 
+ActiveSetSettings unchecked(ActiveSetSettings s) {
+  s.check_kkt = false;
+  return s;
+}
+
 }  // namespace
 
 const std::vector<SolverSpec>& solver_table() {
@@ -96,6 +101,10 @@ const std::vector<SolverSpec>& solver_table() {
        maker<Cold<ActiveSetSolver>>(ActiveSetSettings::exact())},
       {"as-hot", "exact active set, hot start (previous QP's active set, shifted)",
        Accuracy::exact, false, maker<HotActiveSet>(ActiveSetSettings::exact())},
+      // The price of the self-check (ActiveSetSettings::check_kkt), measured side by side.
+      {"as-hot-unchecked", "as-hot without the KKT self-check of its result (check_kkt off)",
+       Accuracy::exact, false, maker<HotActiveSet>(unchecked(ActiveSetSettings::exact())),
+       false},
       {"as-paper", "the paper's Algorithm 1 (approximate: adds only), cold start",
        Accuracy::approximate, false,
        maker<Cold<ActiveSetSolver>>(ActiveSetSettings::paper_approximate())},

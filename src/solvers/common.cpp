@@ -50,4 +50,17 @@ void ActiveSet::shift(int shift, int n) {
   state.resize(new_size);
 }
 
+void ActiveSet::remap(const std::vector<int>& from) {
+  const std::size_t old_samples = state.size() / 2, n = from.size();
+  if (n > old_samples) state.resize(2 * n, BoundState::free);
+  // In order: entry k reads entry from[k] >= k, which is not yet overwritten.
+  for (std::size_t k = 0; k < n; ++k) {
+    const int f = from[k];
+    const bool usable = f >= static_cast<int>(k) && static_cast<std::size_t>(f) < old_samples;
+    for (std::size_t a = 0; a < 2; ++a)
+      state[2 * k + a] = usable ? state[2 * static_cast<std::size_t>(f) + a] : BoundState::free;
+  }
+  state.resize(2 * n);
+}
+
 }  // namespace zmpc

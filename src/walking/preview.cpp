@@ -191,4 +191,30 @@ int best_shift(const std::vector<Tick>& old_times, const std::vector<Tick>& new_
   return best;
 }
 
+void match_samples(const std::vector<Tick>& old_times, const std::vector<Tick>& new_times,
+                   std::vector<int>& from) {
+  const int n_old = static_cast<int>(old_times.size());
+  from.resize(new_times.size());
+  // Past the old window: free once nearer to where the old window's next sample would be
+  // (one more sample of its last length) than to its last one.
+  const Tick last = n_old > 0 ? old_times[static_cast<std::size_t>(n_old - 1)] : 0;
+  const Tick last_length =
+      n_old > 1 ? last - old_times[static_cast<std::size_t>(n_old - 2)] : 0;
+  int j = 0;  // both windows are in time order: one sweep
+  for (std::size_t k = 0; k < new_times.size(); ++k) {
+    const Tick t = new_times[k];
+    if (n_old == 0 || (t > last && 2 * (t - last) >= last_length)) {
+      from[k] = -1;
+      continue;
+    }
+    while (j + 1 < n_old && old_times[static_cast<std::size_t>(j + 1)] <= t) ++j;
+    // old_j <= t (or j = 0) and old_{j+1} > t: the nearer of the two, ties to the later.
+    int best = j;
+    if (j + 1 < n_old && std::llabs(old_times[static_cast<std::size_t>(j + 1)] - t) <=
+                             std::llabs(t - old_times[static_cast<std::size_t>(j)]))
+      best = j + 1;
+    from[k] = best;
+  }
+}
+
 }  // namespace zmpc::walking

@@ -106,6 +106,7 @@ WalkSimulation::WalkSimulation(const Scenario& scenario)
   problem_.footsteps.reserve(footsteps);
   guess_.footstep_state.reserve(2 * footsteps);
   previous_times_.resize(static_cast<std::size_t>(n));
+  from_.reserve(static_cast<std::size_t>(n));
   fallback_times_.resize(static_cast<std::size_t>(n));
   fallback_jerk_.setZero(2, n);
   guess_.reset(n);
@@ -224,12 +225,11 @@ void WalkSimulation::step(TickRecord& tick, SolveRecord& solve) {
   solve.footstep_variables = m;
   SolveStatus status;
   if (have_previous_ && scenario_.solver.hot_start) {
-    // The old window's samples best matching the new ones in time (docs/walking.md 6.2).
-    int elapsed = 0;
-    while (elapsed < n && previous_times_[elapsed] <= now_) ++elapsed;
-    solve.shift = best_shift(previous_times_, builder_.times(), elapsed + 1);
+    // Each new sample takes the old one nearest in time (docs/walking.md 6.2, eq. W6.2).
+    match_samples(previous_times_, builder_.times(), from_);
+    solve.shift = from_[0] < 0 ? n : from_[0];
     guess_ = solver_.active_set();
-    guess_.shift(solve.shift, n);
+    guess_.remap(from_);
     const Solution& old = solver_.solution();
     // Footstep variables: those of feet frozen since then are gone from the front.
     const int dropped = builder_.first_variable() - previous_first_;
@@ -247,7 +247,8 @@ void WalkSimulation::step(TickRecord& tick, SolveRecord& solve) {
           have ? Vector2(old.footstep_multiplier.col(from)) : Vector2::Zero();
     }
     for (int k = 0; k < n; ++k) {
-      const int from = std::min(k + solve.shift, n - 1);
+      const int f = from_[static_cast<std::size_t>(k)];
+      const int from = f < 0 ? n - 1 : f;  // past the old window: its last sample
       guess_solution_.jerk.col(k) = old.jerk.col(from);
       guess_solution_.state.col(k) = old.state.col(from);
       guess_solution_.dynamics_multiplier.col(k) = old.dynamics_multiplier.col(from);

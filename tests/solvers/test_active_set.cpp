@@ -204,5 +204,28 @@ TEST(ActiveSet, DeterministicResults) {
   EXPECT_EQ(a.solution().state, b.solution().state);
 }
 
+
+// ActiveSet::remap: sample k takes the state of sample from[k-1] + 1; -1 and backward
+// entries are free; the size follows the map; a remap by k + s equals shift(s).
+TEST(ActiveSetHotStart, RemapTakesTheMappedSamples) {
+  ActiveSet a;
+  a.reset(5);
+  const BoundState l = BoundState::lower, u = BoundState::upper, f = BoundState::free;
+  a.state = {l, f, u, l, f, u, l, l, u, u};
+  ActiveSet b = a;
+  b.remap({1, 1, 4, -1, 0, 2});
+  ASSERT_EQ(b.samples(), 6);
+  const std::vector<BoundState> expected = {u, l, u, l, u, u, f, f, f, f, f, f};
+  EXPECT_EQ(b.state, expected);  // sample 5 (from 0 < 4) and 6 (from 2 < 5) are free
+  for (int s = 0; s <= 3; ++s) {
+    ActiveSet shifted = a, mapped = a;
+    shifted.shift(s, 5);
+    std::vector<int> from(5);
+    for (int k = 0; k < 5; ++k) from[static_cast<std::size_t>(k)] = k + s < 5 ? k + s : -1;
+    mapped.remap(from);
+    EXPECT_EQ(mapped.state, shifted.state) << "shift " << s;
+  }
+}
+
 }  // namespace
 }  // namespace zmpc

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -339,6 +340,58 @@ TEST(BestShift, MatchesSampleTimes) {
   EXPECT_EQ(a, b);  // same window, the first sample shortened
   // Never beyond max_shift.
   EXPECT_EQ(best_shift(times(same, 100000), times(same, 200000), 2), 2);
+}
+
+
+// match_samples gives best_shift's map where one shift matches every sample, and otherwise
+// the nearest old sample of each new one (checked against a brute-force search).
+TEST(MatchSamples, NearestOldSampleOfEachNewOne) {
+  const WalkPlan plan = make_plan(700000, 100000);
+  auto times = [&](const Case& c, Tick now) {
+    PreviewBuilder b({c.samples, c.period, c.sampling, c.first}, c.dt);
+    std::vector<Tick> t;
+    b.sample_times(plan, now, t);
+    return t;
+  };
+  std::vector<int> from;
+  const Case same{Sampling::uniform, FirstSample::regular, 20000, 20000, 75};
+  const Case slide{Sampling::uniform, FirstSample::regular, 5000, 20000, 75};
+  const Case grid{Sampling::aligned, FirstSample::regular, 5000, 20000, 75};
+  struct Step { Case c; Tick before, after; };
+  for (const Step& st : {Step{same, 100000, 120000}, Step{slide, 100000, 105000},
+                         Step{slide, 100000, 115000}, Step{grid, 100000, 105000},
+                         Step{grid, 115000, 120000}}) {
+    const std::vector<Tick> old_t = times(st.c, st.before), new_t = times(st.c, st.after);
+    const int s = best_shift(old_t, new_t, 2);
+    match_samples(old_t, new_t, from);
+    ASSERT_EQ(from.size(), new_t.size());
+    for (std::size_t k = 0; k + s < old_t.size(); ++k) EXPECT_EQ(from[k], static_cast<int>(k) + s);
+    for (std::size_t k = old_t.size() - s; k < new_t.size(); ++k) EXPECT_EQ(from[k], -1);
+  }
+  // A grid that grows with the horizon and moves with the clock (bench's nonuniform grid):
+  // T from 10 to 30 ms; one shift cannot match both ends.
+  std::vector<Tick> old_t, new_t;
+  for (int k = 1; k <= 75; ++k) {
+    const double x = k / 75.0;
+    old_t.push_back(100000 + static_cast<Tick>(1.5e6 * (x + x * x) / 2));
+    new_t.push_back(120000 + static_cast<Tick>(1.5e6 * (x + x * x) / 2));
+  }
+  match_samples(old_t, new_t, from);
+  for (std::size_t k = 0; k < new_t.size(); ++k) {
+    int best = -1;
+    Tick best_d = 0;
+    for (std::size_t j = 0; j < old_t.size(); ++j) {
+      const Tick d = std::llabs(old_t[j] - new_t[k]);
+      if (best < 0 || d <= best_d) best = static_cast<int>(j), best_d = d;
+      else break;
+    }
+    const Tick last_length = old_t[74] - old_t[73];
+    if (new_t[k] > old_t.back() && 2 * (new_t[k] - old_t.back()) >= last_length) best = -1;
+    EXPECT_EQ(from[k], best) << "sample " << k;
+  }
+  EXPECT_EQ(from[0], 2);   // 10 ms samples near now: two of them elapsed in 20 ms
+  EXPECT_EQ(from[60], 61);  // 25 ms samples further on: one
+  EXPECT_EQ(from[74], -1);  // past the old window
 }
 
 }  // namespace

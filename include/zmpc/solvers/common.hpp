@@ -52,6 +52,11 @@ struct ActiveSet {
   /// k + shift, the last samples become free; keeps n samples. Allocates only if n grows.
   /// The footstep states are kept (see drop_footsteps).
   void shift(int shift, int n);
+  /// The active set of the next control step by a sample map (walking::match_samples):
+  /// sample k takes the state of sample from[k-1] + 1; it is free when from[k-1] is -1, or
+  /// earlier than k - 1 (its entry would already be overwritten: a window moving forward
+  /// never maps back). Keeps from.size() samples; allocates only if that grows.
+  void remap(const std::vector<int>& from);
   /// When the first `count` footstep variables are gone (their feet landed): footstep i
   /// takes the state of i + count; keeps `footsteps` entries, new ones free.
   void drop_footsteps(int count, int footsteps);

@@ -123,4 +123,15 @@ void aligned_boundaries(const WalkPlan& plan, Tick period, Tick control_period, 
 int best_shift(const std::vector<Tick>& old_times, const std::vector<Tick>& new_times,
                int max_shift);
 
+/// The hot-start map from the window with sample times `old_times` to the one with
+/// `new_times` (docs/walking.md, eq. W6.2): from[k] is the old sample nearest in time to new
+/// sample k (ties to the later one), or -1 past the old window: when new sample k is nearer
+/// to where one more old sample (of the last one's length) would be than to the last one.
+/// On a grid that moves by whole samples it is the shift k + s of best_shift; on a
+/// nonuniform grid that moves with the clock it matches every sample, where one shift can
+/// match only part of the window. `from` takes new_times.size() entries (allocates only if
+/// that exceeds its capacity).
+void match_samples(const std::vector<Tick>& old_times, const std::vector<Tick>& new_times,
+                   std::vector<int>& from);
+
 }  // namespace zmpc::walking

@@ -141,6 +141,7 @@ class WalkSimulation {
   // Hot start: the previous window's times, guesses sized once.
   bool have_previous_ = false;
   std::vector<Tick> previous_times_;
+  std::vector<int> from_;  ///< the hot-start sample map (match_samples)
   ActiveSet guess_;
   Solution guess_solution_;
   // Fallback: the last applied plan's jerks and sample times, and when it started.

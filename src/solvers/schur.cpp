@@ -207,27 +207,11 @@ ZMPC_FLATTEN inline void apply_m_inv(const Pair* ll, const Pair* lt, const Pair*
   }
 }
 
-// out += G w and out = G^T x with the 14 nonzeros of G (eq. 5.13), on pairs (0 1, 2 3, 4 5).
-inline void add_g_times(const double* g, const Pair* w, Pair* out) {
-  const double w0 = w[0](0), w1 = w[0](1), w2 = w[1](0), w3 = w[1](1), w4 = w[2](0),
-               w5 = w[2](1);
-  out[0] += Pair(g[0] * w0 + g[1] * w1 + g[2] * w2 + g[6] * w3, g[3] * w1 + g[4] * w2);
-  out[1] += Pair(g[5] * w2, g[6] * w0 + g[7] * w3 + g[8] * w4 + g[9] * w5);
-  out[2] += Pair(g[10] * w4 + g[11] * w5, g[12] * w5);
-}
-
-inline void g_transposed_times(const double* g, const Pair* x, Pair* out) {
-  const double x0 = x[0](0), x1 = x[0](1), x2 = x[1](0), x3 = x[1](1), x4 = x[2](0),
-               x5 = x[2](1);
-  out[0] = Pair(g[0] * x0 + g[6] * x3, g[1] * x0 + g[3] * x1);
-  out[1] = Pair(g[2] * x0 + g[4] * x1 + g[5] * x2, g[6] * x0 + g[7] * x3);
-  out[2] = Pair(g[8] * x3 + g[10] * x4, g[9] * x3 + g[11] * x4 + g[12] * x5);
-}
 }  // namespace
 
 // A coupled block row (eq. 5.12-5.14): the 6x6 pivot M_i = S_ii - Q_i and its LDL^T, kept as
 // L and 1/d; G_{i+1} = A_{i+1} W_{i+1} = -S_{i+1,i} (14 nonzeros) and, with
-// Y = G L^-T, Q_{i+1} = G M_i^-1 G^T = Y diag(1/d) Y^T. Its predecessor may be decoupled (the
+// Y = G L^-T, Q_{i+1} = G M_i^-1 G^T = Y diag(1/d) Y^T and K_{i+1,i} = -Y diag(1/d) L^-1. Its predecessor may be decoupled (the
 // first coupled row): then Q_i is block diagonal (the decoupled row's q_next).
 ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
   const std::size_t ui = static_cast<std::size_t>(i);
@@ -314,7 +298,7 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
     // W's x-y entry at (0, 3) and (3, 0).
     const SampleDynamics& dn = stage(i + 1).dynamics;
     const double tn = dn.T, sn = dn.a13;
-    double* g = row.g;
+    double g[13];
     g[0] = w.zx, g[1] = tn * w.vx, g[2] = sn * w.ax, g[3] = w.vx, g[4] = tn * w.ax;
     g[5] = w.ax, g[6] = w.zxy, g[7] = w.zy, g[8] = tn * w.vy, g[9] = sn * w.ay;
     g[10] = w.vy, g[11] = tn * w.ay, g[12] = w.ay;
@@ -334,6 +318,22 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
         for (int k = kGFirst[r]; k < c; ++k) v -= y[r][k] * l[c][k];
         y[r][c] = v, yd[r][c] = v * rd[c];
       }
+    // X = G M_i^-1 = Yd L^-1 (X L = Yd by back substitution, row by row); K_{i+1,i} = -X.
+    ZMPC_UNROLL
+    for (int r = 0; r < 6; ++r) {
+      double x[6];
+      ZMPC_UNROLL
+      for (int c = 5; c >= 0; --c) {
+        double v = c >= kGFirst[r] ? yd[r][c] : 0.0;
+        ZMPC_UNROLL
+        for (int k = c + 1; k < 6; ++k) v -= x[k] * l[k][c];
+        x[c] = v;
+      }
+      ZMPC_UNROLL
+      for (int p = 0; p < 3; ++p) row.kr[3 * r + p] = Pair(-x[2 * p], -x[2 * p + 1]);
+      ZMPC_UNROLL
+      for (int c = 0; c < 6; ++c) row.kc[3 * c + r / 2](r % 2) = -x[c];
+    }
     double* q = row.q_next;  // Q_{i+1} = Yd Y^T, upper triangle
     ZMPC_UNROLL
     for (int r = 0; r < 6; ++r)
@@ -386,7 +386,7 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     store_pair(bi, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
   }
   // The coupled rows by pairs of entries (0 1, 2 3, 4 5): b's columns are contiguous.
-  Pair wp[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};  // w of the previous coupled row
+  Pair zp[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};  // z of the previous coupled row
   for (int i = c; i < n_; ++i) {  // forward over the coupled rows: K z = b, w = M^-1 z
     const std::size_t ui = static_cast<std::size_t>(i);
     double* bi = b.col(i).data();
@@ -397,25 +397,35 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
       const Pair y1 = k[3] * z0 + k[4] * z1 + k[5] * z2;
       const Pair y2 = k[6] * z0 + k[7] * z1 + k[8] * z2;
       z[0] -= Pair(y0(0), y1(0)), z[1] -= Pair(y2(0), y0(1)), z[2] -= Pair(y1(1), y2(1));
-    } else if (i > 0) {  // - K_{i,i-1} z_{i-1} = G_i M_{i-1}^-1 z_{i-1} = G_i w_{i-1}
-      add_g_times(coupled_rows_[ui - 1].g, wp, z);
+    } else if (i > 0) {  // the critical path: one 6x6 product
+      const Pair* k = coupled_rows_[ui - 1].kc;
+      ZMPC_UNROLL
+      for (int q = 0; q < 6; ++q) {
+        const double zq = lane(zp, q);
+        ZMPC_UNROLL
+        for (int p = 0; p < 3; ++p) z[p] -= k[3 * q + p] * zq;
+      }
     }
-    const CoupledRow& row = coupled_rows_[ui];
-    apply_m_inv(row.ll, row.lt, row.rd, z, wp);
     ZMPC_UNROLL
-    for (int p = 0; p < 3; ++p) bi[2 * p] = wp[p](0), bi[2 * p + 1] = wp[p](1);
+    for (int p = 0; p < 3; ++p) zp[p] = z[p];
+    const CoupledRow& row = coupled_rows_[ui];
+    Pair wi[3];  // off the critical path
+    apply_m_inv(row.ll, row.lt, row.rd, z, wi);
+    ZMPC_UNROLL
+    for (int p = 0; p < 3; ++p) bi[2 * p] = wi[p](0), bi[2 * p + 1] = wi[p](1);
   }
   Pair xn[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};  // x of the next coupled row
-  for (int i = n_ - 1; i >= c; --i) {  // backward: x = w - K^T x' = w + M^-1 G^T x'
+  for (int i = n_ - 1; i >= c; --i) {  // backward over the coupled rows: x = w - K^T x'
     double* bi = b.col(i).data();
     Pair x[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
     if (i + 1 < n_) {
-      const CoupledRow& row = coupled_rows_[static_cast<std::size_t>(i)];
-      Pair t[3], v[3];
-      g_transposed_times(row.g, xn, t);
-      apply_m_inv(row.ll, row.lt, row.rd, t, v);
+      const Pair* k = coupled_rows_[static_cast<std::size_t>(i)].kr;
       ZMPC_UNROLL
-      for (int p = 0; p < 3; ++p) x[p] += v[p];
+      for (int r = 0; r < 6; ++r) {
+        const double xr = lane(xn, r);
+        ZMPC_UNROLL
+        for (int p = 0; p < 3; ++p) x[p] -= k[3 * r + p] * xr;
+      }
     }
     ZMPC_UNROLL
     for (int p = 0; p < 3; ++p) bi[2 * p] = x[p](0), bi[2 * p + 1] = x[p](1), xn[p] = x[p];
@@ -479,18 +489,11 @@ Eigen::MatrixXd BlockTridiagonalSchur::dense_factor() const {
       const Matrix6 m = diagonal_block(i) - q_block(i);
       const Matrix6 li = m.llt().matrixL();
       l.block<6, 6>(6 * i, 6 * i) = li;
-      if (i + 1 < n_) {  // L_{i+1,i} = -G_{i+1} L_ii^-T with the stored G
-        const CoupledRow& row = coupled_rows_[ui];
-        Matrix6 g = Matrix6::Zero();
-        for (int r = 0; r < 6; ++r) {  // column r of G
-          Pair unit[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};
-          Pair gw[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};
-          unit[r / 2](r % 2) = 1.0;
-          add_g_times(row.g, unit, gw);
-          for (int k = 0; k < 6; ++k) g(k, r) = lane(gw, k);
-        }
-        l.block<6, 6>(6 * (i + 1), 6 * i) =
-            -li.triangularView<Eigen::Lower>().solve(g.transpose()).transpose();
+      if (i + 1 < n_) {  // L_{i+1,i} = K_{i+1,i} L_ii
+        Matrix6 k;
+        for (int r = 0; r < 6; ++r)
+          for (int q = 0; q < 6; ++q) k(r, q) = coupled_rows_[ui].kc[3 * q + r / 2](r % 2);
+        l.block<6, 6>(6 * (i + 1), 6 * i) = k * li;
       }
       continue;
     }

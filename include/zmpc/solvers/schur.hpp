@@ -72,14 +72,16 @@ class BlockTridiagonalSchur {
   };
   /// A coupled block row of S = K M K^T with 6x6 blocks (eq. 5.12): the dense pivot
   /// M_i = S_ii - Q_i = L diag(d) L^T (eq. 5.14) and the sparse G_{i+1} = -S_{i+1,i},
-  /// K_{i+1,i} = -G_{i+1} M_i^-1 (eq. 5.13), never formed. Indices 0..5 = (zbar_x, cd_x,
+  /// K_{i+1,i} = -G_{i+1} M_i^-1 (eq. 5.13) from Y = G L^-T. Indices 0..5 = (zbar_x, cd_x,
   /// cdd_x, zbar_y, cd_y, cdd_y) of the world-frame multipliers.
   struct CoupledRow {
     /// L of M_i = L diag(d) L^T (unit lower) by pairs of rows (0 1, 2 3, 4 5): the nonzero
     /// pairs of its strictly lower columns 0..4, then of L^T's columns 5..1 (eq. 5.14-5.15).
     Pair ll[9], lt[9];
     Pair rd[3];         ///< 1 / d of M_i = L diag(d) L^T, by the same pairs
-    double g[13];       ///< G_{i+1}: zx, T'vx, a13'ax, vx, T'ax, ax, xy, zy, ... (i + 1 < N)
+    /// K_{i+1,i} (i + 1 < N): kc[3 c + p] = rows 2p, 2p+1 of column c (for K z), and
+    /// kr[3 r + p] = columns 2p, 2p+1 of row r (for K^T x).
+    Pair kc[18], kr[18];
     double q_next[21];  ///< Q_{i+1} = G_{i+1} M_i^-1 G_{i+1}^T, upper triangle row by row
   };
   bool factor_decoupled(int i);

@@ -381,18 +381,22 @@ TEST_P(SchurCoupled, PartialRefactorEqualsFresh) {
 
 INSTANTIATE_TEST_SUITE_P(N, SchurCoupled, ::testing::Values(1, 2, 3, 10, 75, 200));
 
-// A coupled row that is not positive definite, or NaN/inf in a coupled stage, is reported.
+// A coupled row that is not positive definite (singular: an exact zero pivot; indefinite: a
+// finite negative one, so nothing non-finite follows that could hide a missing check), or
+// NaN/inf in a coupled stage, is reported.
 TEST(Schur, CoupledReportsIndefiniteAndNonFinite) {
-  for (const double bad : {-1.0, std::nan(""), static_cast<double>(INFINITY)}) {
+  for (const double bad : {-1.0, -2.0, std::nan(""), static_cast<double>(INFINITY)}) {
     std::mt19937_64 rng(10);
     BlockTridiagonalSchur s;
     make_coupled(s, 6, 0, rng, false);
     ASSERT_TRUE(s.factor());
-    if (bad < 0.0) {  // row 3 loses its jerk and cbar columns: indefinite
+    if (bad == -1.0) {  // row 3 loses its jerk and cbar columns: singular
       s.stage(2).d_state.setZero();
       s.stage(3).d_jerk.setZero();
       s.stage(3).d_state.setZero();
       s.stage(2).d_jerk.setZero();  // the rows stay coupled (from row 0 on)
+    } else if (bad == -2.0) {  // du B B^T with du = -1e9 (|B|^2 >= T^2 >= 2.5e-5) dominates
+      s.stage(3).d_jerk.setConstant(-1e9);
     } else {
       s.stage(3).d_state(4) = bad;
     }

@@ -19,6 +19,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "zmpc/solvers/dense.hpp"
+
 namespace zmpc::python {
 
 namespace py = pybind11;
@@ -108,7 +110,7 @@ inline py::array_t<double> vector_to_numpy(const double* data, std::size_t n) {
 inline constexpr long long kMaxSamples = 100000;
 /// The documented maximum for the dense solver (4 (2N)^2 doubles: 490 MiB at N = 2000;
 /// docs/robustness.md, Sec. 1).
-inline constexpr long long kMaxDenseSamples = 2000;
+inline constexpr long long kMaxDenseSamples = DenseSolver::kMaxSamples;
 
 /// repr() of a Python value for a message, one line and at most about 60 characters.
 inline std::string value_string(const py::handle& v) {

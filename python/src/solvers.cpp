@@ -134,6 +134,22 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
           py::arg("shift").none(true), py::arg("n") = py::none(),
           "In place: the active set of the next control step; sample k takes the state of "
           "sample k + shift, the last samples become free; keeps n samples (default: as now).")
+      .def(
+          "remap",
+          [](ActiveSet& s, const py::sequence& from) {
+            if (py::len(from) > static_cast<std::size_t>(kMaxSamples))
+              throw py::value_error("from: " + std::to_string(py::len(from)) +
+                                    " entries: at most " + std::to_string(kMaxSamples));
+            std::vector<int> map;
+            map.reserve(py::len(from));
+            for (const py::handle& v : from)
+              map.push_back(static_cast<int>(to_integer(v, "from", -1, kMaxSamples)));
+            s.remap(map);
+          },
+          py::arg("from_"),
+          "In place, by a sample map (walking::match_samples): sample k takes the state of "
+          "sample from_[k-1] + 1 (0-based old index), free for -1 or an index before k-1; "
+          "keeps len(from_) samples.")
       .def("__eq__",
            [](const ActiveSet& a, const ActiveSet& b) {
              return a.state == b.state && a.footstep_state == b.footstep_state;

@@ -198,6 +198,23 @@ def test_active_set_arrays_and_shift():
     assert [m for m in zmpc.BoundState.__members__] == ["free", "lower", "upper"]
 
 
+def test_active_set_remap():
+    # Sample k takes sample from_[k-1] + 1; -1 and maps backwards give free samples.
+    s = zmpc.ActiveSet(np.array([[1, 0], [2, 1], [0, 2], [1, 1], [2, 2]]))
+    s.remap([1, 1, 4, -1, 0, 2])
+    np.testing.assert_array_equal(
+        s.states, [[2, 1], [2, 1], [2, 2], [0, 0], [0, 0], [0, 0]])
+    t = zmpc.ActiveSet(np.array([[1, 0], [2, 1], [0, 2]]))
+    u = zmpc.ActiveSet(np.array([[1, 0], [2, 1], [0, 2]]))
+    t.shift(1)
+    u.remap([1, 2, -1])  # the same as shift(1)
+    assert t == u
+    with pytest.raises(ValueError, match=r"^from"):
+        u.remap([0, -2])
+    with pytest.raises(TypeError, match=r"^from"):
+        u.remap([0, 1.5])
+
+
 def test_statuses_and_settings_carry_the_cpp_names():
     assert list(zmpc.SolveStatus.__members__) == [
         "solved", "iteration_limit", "numerical_failure", "invalid_problem", "not_run"]

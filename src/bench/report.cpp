@@ -225,11 +225,11 @@ std::string bench_table(const BenchResult& r) {
               "one begins)\n",
               w.setup.samples, 1e3 * w.T_min, walking::to_seconds(w.setup.preview), w.qps,
               w.first_t, w.last_t, w.excluded_initial);
-  o += format("%-10s %8s %8s %8s %8s %15s %8s %8s %6s %6s %8s %8s %10s %9s\n", "solver",
+  o += format("%-16s %8s %8s %8s %8s %15s %8s %8s %6s %6s %8s %8s %10s %9s\n", "solver",
               "median", "p90", "max", "min", "pass medians", "best", "cpu", "iter", "active",
               "form", "qp", "obj. err", "CoM diff");
   for (const SolverResult& s : w.solvers) {
-    o += format("%-10s %8s %8s %8s %8s %7s-%-7s %8s %8s %6.2f %6.2f %8s %8s %10.1e %9.1e%s\n",
+    o += format("%-16s %8s %8s %8s %8s %7s-%-7s %8s %8s %6.2f %6.2f %8s %8s %10.1e %9.1e%s\n",
                 s.solver.c_str(), us(s.time.median).c_str(), us(s.time.p90).c_str(),
                 us(s.time.max).c_str(), us(s.time.min).c_str(), us(s.pass_median_min).c_str(),
                 us(s.pass_median_max).c_str(), us(s.best.median).c_str(),

@@ -371,10 +371,10 @@ void DenseSolver::Workspace::residuals(const Problem& p) {
 
 DenseSolver::DenseSolver(int max_samples, DenseSettings settings, int max_footsteps)
     : work_(std::make_unique<Workspace>()) {
-  if (max_samples < 1 || max_samples > ProblemLimits{}.max_samples)
+  if (max_samples < 1 || max_samples > kMaxSamples)
     throw std::invalid_argument("DenseSolver max_samples = " + std::to_string(max_samples) +
-                                ": must be in [1, " +
-                                std::to_string(ProblemLimits{}.max_samples) + "]");
+                                ": must be in [1, " + std::to_string(kMaxSamples) +
+                                "] (the dense matrices grow like N^2)");
   if (max_footsteps < 0 || max_footsteps > ProblemLimits{}.max_footsteps)
     throw std::invalid_argument("DenseSolver max_footsteps = " + std::to_string(max_footsteps) +
                                 ": must be in [0, " +

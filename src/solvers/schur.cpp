@@ -113,6 +113,34 @@ bool positive_finite(const Pair& x) {
   return x(0) > 0.0 && x(1) > 0.0 && x(0) < INFINITY && x(1) < INFINITY;
 }
 
+// A minor computed as a difference of products is trusted when it keeps at least 8 digits:
+// minor > kMinorDigits * (the sum of the magnitudes of its products).
+constexpr double kMinorDigits = 1e-8;
+
+// M^-1 = L^-T L^-1 of the symmetric 3x3 M of each lane (upper triangle m..), through its
+// Cholesky factor L; false when a pivot is not positive and finite (M not numerically PD).
+bool cholesky_inverse(const Pair& m00, const Pair& m01, const Pair& m02, const Pair& m11,
+                      const Pair& m12, const Pair& m22, Pair& i00, Pair& i01, Pair& i02,
+                      Pair& i11, Pair& i12, Pair& i22) {
+  for (int l = 0; l < 2; ++l) {
+    if (!(m00(l) > 0.0 && m00(l) < INFINITY)) return false;
+    const double l00 = std::sqrt(m00(l)), l10 = m01(l) / l00, l20 = m02(l) / l00;
+    const double d11 = m11(l) - l10 * l10;
+    if (!(d11 > 0.0)) return false;
+    const double l11 = std::sqrt(d11), l21 = (m12(l) - l20 * l10) / l11;
+    const double d22 = m22(l) - l20 * l20 - l21 * l21;
+    if (!(d22 > 0.0 && d22 < INFINITY)) return false;
+    const double l22 = std::sqrt(d22);
+    const double n00 = 1.0 / l00, n11 = 1.0 / l11, n22 = 1.0 / l22;  // L^-1, lower
+    const double n10 = -l10 * n00 * n11, n21 = -l21 * n11 * n22;
+    const double n20 = -(l20 * n00 + l21 * n10) * n22;
+    i00(l) = n00 * n00 + n10 * n10 + n20 * n20;
+    i01(l) = n10 * n11 + n20 * n21, i02(l) = n20 * n22;
+    i11(l) = n11 * n11 + n21 * n21, i12(l) = n21 * n22, i22(l) = n22 * n22;
+  }
+  return true;
+}
+
 }  // namespace
 
 // A decoupled block row, both axes at once (eq. 5.5-5.6 in the form S = K M K^T):
@@ -139,12 +167,26 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
     m11 += pv + (T * T) * pa - q[3], m12 += T * pa - q[4], m22 += pa - q[5];
   }
   // The adjugate, and Sylvester's criterion: M_i > 0 iff its leading minors are.
-  const Pair j00 = m11 * m22 - m12 * m12, j01 = m02 * m12 - m01 * m22;
-  const Pair j02 = m01 * m12 - m02 * m11, j11 = m00 * m22 - m02 * m02;
-  const Pair j12 = m01 * m02 - m00 * m12, j22 = m00 * m11 - m01 * m01;
+  Pair j00 = m11 * m22 - m12 * m12, j01 = m02 * m12 - m01 * m22;
+  Pair j02 = m01 * m12 - m02 * m11, j11 = m00 * m22 - m02 * m02;
+  Pair j12 = m01 * m02 - m00 * m12, j22 = m00 * m11 - m01 * m01;
   const Pair det = m00 * j00 + m01 * j01 + m02 * j02;
-  if (!positive_finite(m00) || !positive_finite(j22) || !positive_finite(det)) return false;
-  const Pair r = det.inverse();
+  // The minors cancel when M_i is ill-conditioned (weights 1e12 apart, a fixed or nearly
+  // active ZMP): when det or j22 keeps fewer than 8 digits, the adjugate's M_i^-1 is too
+  // inaccurate for the refinement to converge (eq. 5.9), or its signs wrong, and the pivot
+  // is inverted through its Cholesky factor instead (backward stable). Well-conditioned
+  // pivots (every walking problem measured) keep the one-division path.
+  const Pair det_terms = (m00 * j00).abs() + (m01 * j01).abs() + (m02 * j02).abs();
+  const Pair j22_terms = (m00 * m11).abs() + m01 * m01;
+  Pair r;
+  if (positive_finite(m00) && positive_finite(det - kMinorDigits * det_terms) &&
+      positive_finite(j22 - kMinorDigits * j22_terms)) {
+    r = det.inverse();
+  } else {
+    if (!cholesky_inverse(m00, m01, m02, m11, m12, m22, j00, j01, j02, j11, j12, j22))
+      return false;
+    r = Pair::Ones();
+  }
   DecoupledRow& row = rows_[static_cast<std::size_t>(i)];
   row.w[0] = p, row.w[1] = v, row.w[2] = a;
   row.m[0] = m00, row.m[1] = m01, row.m[2] = m02, row.m[3] = m11, row.m[4] = m12, row.m[5] = m22;

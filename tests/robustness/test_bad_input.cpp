@@ -281,6 +281,15 @@ TEST(BadSettings, EveryFieldThrowsNamingIt) {
     EXPECT_THROW(DenseSolver(10, s), std::invalid_argument) << c.field;
   }
   EXPECT_THROW(DenseSolver(0), std::invalid_argument);
+  // Above the documented maximum (its matrices grow like N^2): refused before allocating.
+  try {
+    DenseSolver too_big(DenseSolver::kMaxSamples + 1);
+    ADD_FAILURE() << "DenseSolver(2001) was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("DenseSolver max_samples = 2001: must be in [1, 2000]", 0),
+              0u)
+        << e.what();
+  }
 }
 
 // Hot-start input of the wrong size or full of garbage: the guess is a hint, never trusted.

@@ -69,12 +69,15 @@ class DenseSolver {
   using ConstVectorMap = Eigen::Map<const Eigen::VectorXd>;
   /// The footstep capacity when none is given (a walking preview holds a few footsteps).
   static constexpr int kDefaultFootsteps = 8;
+  /// The largest preview it takes: its matrices need about 4 (2 N)^2 doubles, 490 MiB at
+  /// N = 2000 (docs/robustness.md); the sparse solvers take up to ProblemLimits::max_samples.
+  static constexpr int kMaxSamples = 2000;
 
   /// All memory for problems of up to max_samples samples and max_footsteps footstep
   /// variables is allocated here (about 4 (2 max_samples + 2 max_footsteps)^2 doubles).
-  /// Throws std::invalid_argument for max_samples < 1, max_footsteps < 0 (or above the
-  /// ProblemLimits maxima) or bad settings. A problem with more footstep variables than
-  /// max_footsteps is invalid_problem.
+  /// Throws std::invalid_argument for max_samples outside [1, kMaxSamples], max_footsteps
+  /// < 0 (or above the ProblemLimits maximum) or bad settings. A problem with more footstep
+  /// variables than max_footsteps is invalid_problem.
   explicit DenseSolver(int max_samples, DenseSettings settings = {},
                        int max_footsteps = kDefaultFootsteps);
   ~DenseSolver();

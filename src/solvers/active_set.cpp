@@ -672,9 +672,11 @@ void ActiveSetSolver::Workspace::write_solution(const Problem& p) {
 ActiveSetSolver::ActiveSetSolver(int max_samples, ActiveSetSettings settings,
                                  int max_footsteps) {
   settings.validate();
-  if (max_samples < 1) {
+  // At most ProblemLimits::max_samples: the documented memory limit (docs/robustness.md).
+  if (max_samples < 1 || max_samples > ProblemLimits{}.max_samples) {
     throw std::invalid_argument("ActiveSetSolver: max_samples = " + std::to_string(max_samples) +
-                                ": must be at least 1");
+                                ": must lie in [1, " +
+                                std::to_string(ProblemLimits{}.max_samples) + "]");
   }
   if (max_footsteps < 0 || max_footsteps > kMaxActiveSetFootsteps) {
     throw std::invalid_argument("ActiveSetSolver: max_footsteps = " +

@@ -1390,9 +1390,11 @@ void InteriorPointSolver::Workspace::write_solution(const Problem& p) {
 InteriorPointSolver::InteriorPointSolver(int max_samples, InteriorPointSettings settings,
                                          int max_footsteps) {
   settings.validate();
-  if (max_samples < 1) {
-    throw std::invalid_argument("InteriorPointSolver: max_samples = " +
-                                std::to_string(max_samples) + ": must be at least 1");
+  // At most ProblemLimits::max_samples: the documented memory limit (docs/robustness.md).
+  if (max_samples < 1 || max_samples > ProblemLimits{}.max_samples) {
+    throw std::invalid_argument("InteriorPointSolver: max_samples = " + std::to_string(max_samples) +
+                                ": must lie in [1, " +
+                                std::to_string(ProblemLimits{}.max_samples) + "]");
   }
   if (max_footsteps < 0 || max_footsteps > kMaxInteriorPointFootsteps) {
     throw std::invalid_argument("InteriorPointSolver: max_footsteps = " +

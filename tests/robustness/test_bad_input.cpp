@@ -18,6 +18,7 @@
 #include "zmpc/model/kkt.hpp"
 #include "zmpc/solvers/active_set.hpp"
 #include "zmpc/solvers/dense.hpp"
+#include "zmpc/solvers/interior_point.hpp"
 
 namespace zmpc {
 namespace {
@@ -281,6 +282,22 @@ TEST(BadSettings, EveryFieldThrowsNamingIt) {
     EXPECT_THROW(DenseSolver(10, s), std::invalid_argument) << c.field;
   }
   EXPECT_THROW(DenseSolver(0), std::invalid_argument);
+  // The sparse solvers: at most ProblemLimits::max_samples, refused before allocating.
+  const int too_many = ProblemLimits{}.max_samples + 1;
+  for (int solver = 0; solver < 2; ++solver) {
+    try {
+      if (solver == 0) {
+        ActiveSetSolver s(too_many);
+      } else {
+        InteriorPointSolver s(too_many);
+      }
+      ADD_FAILURE() << "solver " << solver << " accepted max_samples = " << too_many;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("max_samples = 100001: must lie in [1, 100000]"),
+                std::string::npos)
+          << e.what();
+    }
+  }
   // Above the documented maximum (its matrices grow like N^2): refused before allocating.
   try {
     DenseSolver too_big(DenseSolver::kMaxSamples + 1);

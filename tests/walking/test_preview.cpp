@@ -316,14 +316,17 @@ TEST(PreviewBuilder, FootstepsFreezeBeforeLandingAndAreCounted) {
                std::invalid_argument);
 }
 
+// The sample times of the window built at `now` with the settings of c.
+std::vector<Tick> window_times(const WalkPlan& plan, const Case& c, Tick now) {
+  PreviewBuilder b({c.samples, c.period, c.sampling, c.first}, c.dt);
+  std::vector<Tick> t;
+  b.sample_times(plan, now, t);
+  return t;
+}
+
 TEST(BestShift, MatchesSampleTimes) {
   const WalkPlan plan = make_plan(700000, 100000);
-  auto times = [&](const Case& c, Tick now) {
-    PreviewBuilder b({c.samples, c.period, c.sampling, c.first}, c.dt);
-    std::vector<Tick> t;
-    b.sample_times(plan, now, t);
-    return t;
-  };
+  auto times = [&](const Case& c, Tick now) { return window_times(plan, c, now); };
   // dt = T: one sample has elapsed.
   const Case same{Sampling::uniform, FirstSample::regular, 20000, 20000, 75};
   EXPECT_EQ(best_shift(times(same, 100000), times(same, 120000), 2), 1);
@@ -347,12 +350,7 @@ TEST(BestShift, MatchesSampleTimes) {
 // the nearest old sample of each new one (checked against a brute-force search).
 TEST(MatchSamples, NearestOldSampleOfEachNewOne) {
   const WalkPlan plan = make_plan(700000, 100000);
-  auto times = [&](const Case& c, Tick now) {
-    PreviewBuilder b({c.samples, c.period, c.sampling, c.first}, c.dt);
-    std::vector<Tick> t;
-    b.sample_times(plan, now, t);
-    return t;
-  };
+  auto times = [&](const Case& c, Tick now) { return window_times(plan, c, now); };
   std::vector<int> from;
   const Case same{Sampling::uniform, FirstSample::regular, 20000, 20000, 75};
   const Case slide{Sampling::uniform, FirstSample::regular, 5000, 20000, 75};

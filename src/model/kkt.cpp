@@ -3,11 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-
 namespace zmpc {
-namespace {
-
-}  // namespace
 
 double KktResiduals::max_relative() const {
   return std::max({stationarity_relative, dynamics_relative, bound_violation,

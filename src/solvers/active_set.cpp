@@ -66,7 +66,7 @@ struct ActiveSetSolver::Workspace {
   // Iterate: cbar_k (rotated ZMP, world velocities/accelerations) and u_{k-1}.
   Matrix6X cbar, cbar_next;
   Eigen::Matrix2Xd u, u_next;
-  Matrix6X y_state;         // y of cbar_k (eq. 5.2); y of the jerk is 0
+  Eigen::Matrix2Xd y_zmp;   // y of zbar_k (eq. 5.2); y of the rest of cbar_k and of u is 0
   Matrix6X rhs;             // defect of the dynamics, then the correction of lambda
   Matrix6X lambda;          // multipliers of the dynamics (eq. 5.3)
   ActiveSet working;
@@ -97,7 +97,7 @@ struct ActiveSetSolver::Workspace {
       : settings(s), capacity(cap), footstep_capacity(footsteps) {
     rot.resize(2, cap), lower.resize(2, cap), upper.resize(2, cap), ref.resize(2, cap);
     cbar.resize(6, cap), cbar_next.resize(6, cap), u.resize(2, cap), u_next.resize(2, cap);
-    rhs.resize(6, cap), lambda.resize(6, cap), y_state.resize(6, cap);
+    rhs.resize(6, cap), lambda.resize(6, cap), y_zmp.resize(2, cap);
     working.state.reserve(2 * static_cast<std::size_t>(cap));
     working.footstep_state.reserve(2 * static_cast<std::size_t>(footsteps));
     schur.reserve(cap);
@@ -139,16 +139,21 @@ struct ActiveSetSolver::Workspace {
   void feasible_start(const Solution* guess);
   void fill_y(const Eigen::Matrix2Xd* offsets);
   void fill_y_sensitivity(int c);
-  // The EQP for the y in y_state: into (c, uu, lam); homogeneous: x0 = 0 (a sensitivity).
+  // The EQP for the y in y_zmp: into (c, uu, lam); homogeneous: x0 = 0 (a sensitivity).
   // Returns the relative dynamics defect left.
   double solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam);
+  void start_from_y(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu);
   bool solve_eqp_with_footsteps(double& defect);
   double dynamics_defect(bool homogeneous, const Matrix6X& c, const Eigen::Matrix2Xd& uu);
   void apply_correction(Matrix6X& c, Eigen::Matrix2Xd& uu);
   double shift_multiplier(int c, double* scale = nullptr) const;
   Vector6 lagrangian_gradient(const Matrix6X& l, int k) const;
   double multiplier(int k, int axis) const;
-  SolveStatus run();
+  // Algorithm 1 from the working set in `working`; guess: the guessed solution for the
+  // feasible start (eq. 4.1), which is made only when it is needed.
+  SolveStatus run(const Solution* guess);
+  bool started = false;  // whether cbar, u hold a feasible iterate (run)
+  bool eqp_feasible() const;
   void write_solution(const Problem& p);
 };
 
@@ -161,18 +166,29 @@ void ActiveSetSolver::Workspace::load(const Problem& p) {
       1.0 / w_acc;
   x0 = p.initial.stacked();
   schur.set_size(n);
+  // A walk holds theta over a step and T, h over runs of samples: where they repeat, the
+  // previous sample's sine, cosine and dynamics are the same numbers, so they are reused.
+  double theta = 0.0, cs = 1.0, sn = 0.0;
+  double h_before = p.initial.h, T_last = NAN, h_last = NAN, h_before_last = NAN;
+  SampleDynamics dynamics;
+  const double inv_jerk = 1.0 / w.jerk;
   for (int k = 1; k <= n; ++k) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
-    const double cs = std::cos(q.theta), sn = std::sin(q.theta);
-    rot.col(k - 1) << cs, sn;
+    if (k == 1 || q.theta != theta) theta = q.theta, cs = std::cos(theta), sn = std::sin(theta);
+    if (!(q.T == T_last && q.h == h_last && h_before == h_before_last)) {
+      dynamics = SampleDynamics::make(q.T, h_before, q.h);  // = p.dynamics(k - 1)
+      T_last = q.T, h_last = q.h, h_before_last = h_before;
+    }
+    h_before = q.h;
+    rot(0, k - 1) = cs, rot(1, k - 1) = sn;
     lower.col(k - 1) = q.zmp_min;
     upper.col(k - 1) = q.zmp_max;
-    ref.col(k - 1) << cs * q.zmp_ref.x() + sn * q.zmp_ref.y(),
-        -sn * q.zmp_ref.x() + cs * q.zmp_ref.y();
+    ref(0, k - 1) = cs * q.zmp_ref.x() + sn * q.zmp_ref.y();
+    ref(1, k - 1) = -sn * q.zmp_ref.x() + cs * q.zmp_ref.y();
     SchurStage& st = schur.stage(k - 1);
-    st.dynamics = p.dynamics(k - 1);
+    st.dynamics = dynamics;
     st.cos_theta = cs, st.sin_theta = sn;
-    st.d_jerk.setConstant(1.0 / w.jerk);
+    st.d_jerk.setConstant(inv_jerk);
   }
   m = p.footstep_count();
   for (int i = 0; i < m; ++i) {
@@ -244,29 +260,35 @@ void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
     }
     compute_offsets(shift, off);
   }
+  const int guessed = guess ? guess->size() : 0;
   Vector6 x = x0;
   for (int k = 1; k <= n; ++k) {
-    Vector2 zbar;
+    const double cs = rot(0, k - 1), sn = rot(1, k - 1);
+    double g[2] = {NAN, NAN};  // the guessed ZMP in the rotated frame
+    if (k <= guessed) {
+      const Vector2 z = guess->zmp(k);
+      g[0] = cs * z.x() + sn * z.y(), g[1] = -sn * z.x() + cs * z.y();
+    }
+    double zbar[2];
     for (int a = 0; a < 2; ++a) {
       const double o = m > 0 ? off(a, k - 1) : 0.0;
-      const double lo = lower(a, k - 1) + o, hi = upper(a, k - 1) + o, r = ref(a, k - 1) + o;
-      double v;
-      if (working.at(k, a) == BoundState::lower) v = lo;
-      else if (working.at(k, a) == BoundState::upper) v = hi;
-      else if (guess && k <= guess->size()) {
-        const double cs = rot(0, k - 1), sn = rot(1, k - 1);
-        const Vector2 z = guess->zmp(k);
-        v = a == 0 ? cs * z.x() + sn * z.y() : -sn * z.x() + cs * z.y();
-        v = std::min(std::max(v, lo), hi);
-        if (!std::isfinite(v)) v = std::min(std::max(r, lo), hi);
-      } else if (std::isfinite(lo) && std::isfinite(hi)) v = 0.5 * (lo + hi);
-      else v = std::min(std::max(r, lo), hi);
-      zbar(a) = v;
+      const double lo = lower(a, k - 1) + o, hi = upper(a, k - 1) + o;
+      const BoundState b = working.at(k, a);
+      double v = b == BoundState::lower ? lo : hi;
+      if (b == BoundState::free) {
+        // The guess, else the middle of a finite rectangle, else the reference; inside.
+        v = std::min(std::max(g[a], lo), hi);  // NaN stays NaN
+        if (!std::isfinite(v)) {
+          v = lo > -INFINITY && hi < INFINITY && k > guessed
+                  ? 0.5 * (lo + hi)
+                  : std::min(std::max(ref(a, k - 1) + o, lo), hi);
+        }
+      }
+      zbar[a] = v;
     }
     // The jerk that takes the ZMP from its free motion A x to z (eq. 4.1), then x = A x + B u.
     const SampleDynamics& d = schur.stage(k - 1).dynamics;
-    const double cs = rot(0, k - 1), sn = rot(1, k - 1);
-    const double z[2] = {cs * zbar.x() - sn * zbar.y(), sn * zbar.x() + cs * zbar.y()};
+    const double z[2] = {cs * zbar[0] - sn * zbar[1], sn * zbar[0] + cs * zbar[1]};
     for (int a = 0; a < 2; ++a) {
       double* xa = x.data() + 3 * a;
       const double f0 = xa[0] + d.T * xa[1] + d.a13 * xa[2], f1 = xa[1] + d.T * xa[2];
@@ -275,19 +297,18 @@ void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
       u(a, k - 1) = jerk;
     }
     cbar.col(k - 1) = x;
-    cbar(0, k - 1) = zbar.x(), cbar(3, k - 1) = zbar.y();  // exactly on the chosen point
+    cbar(0, k - 1) = zbar[0], cbar(3, k - 1) = zbar[1];  // exactly on the chosen point
   }
 }
 
 // y of eq. (5.2): the minimiser of the objective alone, fixed variables at their bounds;
-// with footstep variables both move by the offsets G_k s (eq. 7.1).
+// with footstep variables both move by the offsets G_k s (eq. 7.1). Only the rotated ZMP
+// entries are nonzero.
 void ActiveSetSolver::Workspace::fill_y(const Eigen::Matrix2Xd* offsets) {
   for (int k = 1; k <= n; ++k) {
-    auto y = y_state.col(k - 1);
-    y.setZero();
     for (int a = 0; a < 2; ++a) {
       const BoundState b = working.at(k, a);
-      y(component(a)) = (b == BoundState::lower   ? lower(a, k - 1)
+      y_zmp(a, k - 1) = (b == BoundState::lower   ? lower(a, k - 1)
                          : b == BoundState::upper ? upper(a, k - 1)
                                                   : ref(a, k - 1)) +
                         (offsets ? (*offsets)(a, k - 1) : 0.0);
@@ -298,12 +319,7 @@ void ActiveSetSolver::Workspace::fill_y(const Eigen::Matrix2Xd* offsets) {
 // The derivative of y in shift component c: G_k column c on both ZMP components, fixed or
 // free (eq. 7.5).
 void ActiveSetSolver::Workspace::fill_y_sensitivity(int c) {
-  for (int k = 1; k <= n; ++k) {
-    auto y = y_state.col(k - 1);
-    y.setZero();
-    const Vector2 g = share_column(k, c);
-    y(0) = g.x(), y(3) = g.y();
-  }
+  for (int k = 1; k <= n; ++k) y_zmp.col(k - 1) = share_column(k, c);
 }
 
 // The equality-constrained QP on the free variables (eq. 5.2-5.3): with y the minimiser of
@@ -313,25 +329,59 @@ void ActiveSetSolver::Workspace::fill_y_sensitivity(int c) {
 // rounding level. homogeneous: e = 0 (x0 = 0), the sensitivity of eq. (7.5).
 double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu,
                                              Matrix6X& lam) {
-  // First pass: v = y (lambda = 0), so the defect is E y - e. Each pass applies the
-  // correction -D E^T dlambda to v itself: recomputing v from the whole lambda would cancel
-  // its large entries again and lose the digits the refinement gained.
-  c.leftCols(n) = y_state.leftCols(n);
-  uu.leftCols(n).setZero();
-  lam.leftCols(n).setZero();
-  double defect = 0.0, previous = INFINITY;
+  // First pass: v = y (lambda = 0), so the defect is E y - e (start_from_y). Each pass
+  // applies the correction -D E^T dlambda to v itself: recomputing v from the whole lambda
+  // would cancel its large entries again and lose the digits the refinement gained.
+  start_from_y(homogeneous, c, uu);
+  double defect = INFINITY;
   for (int pass = 0;; ++pass) {
+    schur.solve(rhs.leftCols(n));
+    if (pass == 0) lam.leftCols(n) = rhs.leftCols(n);
+    else lam.leftCols(n) += rhs.leftCols(n);
+    apply_correction(c, uu);
+    const double previous = defect;
     defect = dynamics_defect(homogeneous, c, uu);  // into rhs
     // Stop at the tolerance, when out of passes, or when a pass no longer halves it.
-    if (pass > 0 && (!(defect > settings.refinement_tolerance) ||
-                     pass > settings.refinement_steps || defect > 0.5 * previous))
+    if (!(defect > settings.refinement_tolerance) || pass >= settings.refinement_steps ||
+        defect > 0.5 * previous)
       break;
-    previous = defect;
-    schur.solve(rhs.leftCols(n));
-    lam.leftCols(n) += rhs.leftCols(n);
-    apply_correction(c, uu);
   }
   return defect;
+}
+
+// v = y, u = 0 and rhs = E y - e, the defect of the first pass of eq. (5.9). y is zero but
+// for the rotated ZMP and A e1 = e1 (eq. 1.3), so per axis the defect of sample k is
+// (z_{k-1} - z_k, 0, 0) with z_k = R_k zbar_k; sample 1 starts from x0 (0 when homogeneous).
+void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& c,
+                                              Eigen::Matrix2Xd& uu) {
+  uu.leftCols(n).setZero();
+  double prev[2];
+  if (homogeneous) {
+    prev[0] = prev[1] = 0.0;
+  } else {
+    const SampleDynamics& d = schur.stage(0).dynamics;
+    for (int a = 0; a < 2; ++a) {
+      const double* xa = x0.data() + 3 * a;
+      prev[a] = xa[0] + d.T * xa[1] + d.a13 * xa[2];
+    }
+  }
+  for (int k = 1; k <= n; ++k) {
+    const double yx = y_zmp(0, k - 1), yy = y_zmp(1, k - 1);
+    const double cs = rot(0, k - 1), sn = rot(1, k - 1);
+    const double zx = cs * yx - sn * yy, zy = sn * yx + cs * yy;
+    double* ck = c.col(k - 1).data();
+    ck[0] = yx, ck[1] = 0.0, ck[2] = 0.0, ck[3] = yy, ck[4] = 0.0, ck[5] = 0.0;
+    double* r = rhs.col(k - 1).data();
+    r[0] = prev[0] - zx, r[1] = 0.0, r[2] = 0.0, r[3] = prev[1] - zy, r[4] = 0.0, r[5] = 0.0;
+    prev[0] = zx, prev[1] = zy;
+  }
+  if (!homogeneous) {  // A_0 x0 - x_1 in the velocities and accelerations
+    const SampleDynamics& d = schur.stage(0).dynamics;
+    for (int o = 0; o < 6; o += 3) {
+      const double* xa = x0.data() + o;
+      rhs(o + 1, 0) = xa[1] + d.T * xa[2], rhs(o + 2, 0) = xa[2];
+    }
+  }
 }
 
 // The EQP with free shift components (docs/formulation.md Sec. 7.3): the solution is
@@ -401,13 +451,13 @@ bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
 
 // rhs_k = A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k of (c, uu), world frame (x0 = 0 when
 // homogeneous); returns its largest entry relative to the magnitude of the terms of sample
-// k, as compute_kkt_residuals measures it.
+// k, as compute_kkt_residuals measures it, and infinity when an entry is not finite.
 double ActiveSetSolver::Workspace::dynamics_defect(bool homogeneous, const Matrix6X& c,
                                                    const Eigen::Matrix2Xd& uu) {
   // Scalar code: this runs two or more times per EQP and dominated the hot start's count.
   double px[6];
   for (int i = 0; i < 6; ++i) px[i] = homogeneous ? 0.0 : x0(i);
-  double largest = 0.0;
+  double largest = 0.0, probe = 0.0;  // std::max drops NaN: probe sums every entry
   for (int k = 1; k <= n; ++k) {
     const double* ck = c.col(k - 1).data();
     const double cs = rot(0, k - 1), sn = rot(1, k - 1);
@@ -424,6 +474,7 @@ double ActiveSetSolver::Workspace::dynamics_defect(bool homogeneous, const Matri
       r[o + 2] = p2 + d.T * ua - xk[o + 2];
       worst = std::max(worst, std::max(std::abs(r[o]), std::max(std::abs(r[o + 1]),
                                                                 std::abs(r[o + 2]))));
+      probe += (r[o] + r[o + 1]) + r[o + 2];
     }
     // The scale (>= 1) can only lower the ratio: skip it unless the sample could set it.
     if (worst > largest) {
@@ -440,7 +491,8 @@ double ActiveSetSolver::Workspace::dynamics_defect(bool homogeneous, const Matri
     }
     for (int i = 0; i < 6; ++i) px[i] = xk[i];
   }
-  return largest;
+  // Every entry of c and uu enters rhs: a non-finite iterate is never a small defect.
+  return std::isfinite(probe) ? largest : INFINITY;
 }
 
 // v -= D E^T dlambda, dlambda in rhs: E^T dlambda for cbar_k is
@@ -505,8 +557,26 @@ double ActiveSetSolver::Workspace::shift_multiplier(int c, double* scale) const 
   return nu;
 }
 
-SolveStatus ActiveSetSolver::Workspace::run() {
+// Whether the EQP solution (cbar_next) keeps every free bound. Without footstep variables it
+// is the first iterate then, as a step from any feasible start would reach it (tau = 1).
+bool ActiveSetSolver::Workspace::eqp_feasible() const {
+  bool inside = true;
+  for (int k = 1; k <= n; ++k) {
+    for (int a = 0; a < 2; ++a) {
+      const double v = cbar_next(component(a), k - 1);
+      inside &= working.at(k, a) != BoundState::free ||
+                (v >= lower(a, k - 1) && v <= upper(a, k - 1));
+    }
+  }
+  return inside;
+}
+
+SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   const bool exact = settings.mode == ActiveSetSettings::Mode::exact;
+  // With footsteps the EQP is taken around the start's shifts: start first. Without, the
+  // start waits for the first EQP: a hot start's first EQP is mostly feasible already.
+  started = m > 0;
+  if (started) feasible_start(guess);
   int dirty = 0;  // first block row whose factor is out of date
   for (int k = 1; k <= n; ++k) set_stage_weights(k);
   for (int iter = 0; iter < settings.max_iterations; ++iter) {
@@ -533,24 +603,32 @@ SolveStatus ActiveSetSolver::Workspace::run() {
       return SolveStatus::numerical_failure;
     }
     if (m > 0) compute_offsets(shift_next, off_next);
-
+    // The first EQP: its solution is the first iterate if it is feasible, else the step
+    // starts from the feasible start.
+    bool feasible = false;
+    if (!started) {
+      started = true;
+      feasible = eqp_feasible();
+      if (!feasible) feasible_start(guess);
+    }
     // Ratio test (Algorithm 1, step 2): the largest step that keeps the free bounds. With
     // footsteps the bounded quantity is zbar - off (eq. 7.1), and the free shifts.
     double tau = 1.0;
     int block_k = 0, block_a = 0, block_shift = -1;
     BoundState block_side = BoundState::free;
     auto test = [&](double v, double next, double lo, double hi) {
+      // An infinite bound gives t = +inf, which never blocks.
       const double step = next - v;
-      if (step > settings.step_tolerance && std::isfinite(hi)) {
+      if (step > settings.step_tolerance) {
         const double t = (hi - v) / step;
         if (t < tau) return tau = std::max(t, 0.0), BoundState::upper;
-      } else if (step < -settings.step_tolerance && std::isfinite(lo)) {
+      } else if (step < -settings.step_tolerance) {
         const double t = (lo - v) / step;
         if (t < tau) return tau = std::max(t, 0.0), BoundState::lower;
       }
       return BoundState::free;
     };
-    for (int k = 1; k <= n; ++k) {
+    for (int k = 1; k <= (feasible ? 0 : n); ++k) {
       for (int a = 0; a < 2; ++a) {
         if (working.at(k, a) != BoundState::free) continue;
         const int c = component(a);
@@ -567,8 +645,11 @@ SolveStatus ActiveSetSolver::Workspace::run() {
           test(shift(a, i), shift_next(a, i), shift_lower(a, i), shift_upper(a, i));
       if (side != BoundState::free) block_k = 0, block_shift = c, block_side = side;
     }
-    if (!std::isfinite(tau) || !cbar_next.leftCols(n).allFinite() ||
-        !u_next.leftCols(n).allFinite() || !shift_next.leftCols(m).allFinite()) {
+    // Without footsteps the defect is finite only if cbar_next and u_next are; the
+    // footstep step adds the sensitivities after it.
+    if (!std::isfinite(tau) ||
+        (m > 0 && (!cbar_next.leftCols(n).allFinite() || !u_next.leftCols(n).allFinite() ||
+                   !shift_next.leftCols(m).allFinite()))) {
       info.message = "a non-finite step";
       return SolveStatus::numerical_failure;
     }
@@ -737,8 +818,8 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
     }
   }
   if (guess_solution && guess_solution->size() == 0) guess_solution = nullptr;
-  w.feasible_start(guess_solution);
-  w.info.status = w.run();
+  w.info.status = w.run(guess_solution);
+  if (!w.started) w.feasible_start(guess_solution);  // failed before its first iterate
   w.write_solution(problem);  // the last feasible iterate, whatever the status
   if (w.settings.check_kkt && w.info.status == SolveStatus::solved) {
     Weights solved_weights = problem.weights;  // the regularised problem actually solved

@@ -176,6 +176,25 @@ TEST(ActiveSet, IterationLimitReturnsAFeasiblePoint) {
   EXPECT_EQ(solver.info().iterations, 3);
 }
 
+// The feasible start (eq. 4.1) is made only when the first EQP's solution is infeasible; a
+// solve that fails before any iterate must still return it, as the status promises.
+TEST(ActiveSet, FailureBeforeTheFirstIterateReturnsTheFeasibleStart) {
+  test::RandomProblemOptions o;
+  o.samples = 75;
+  o.outside = 0.5;
+  for (std::uint64_t seed = 410; seed < 414; ++seed) {
+    const Problem p = test::random_problem(seed, o);
+    ActiveSetSettings settings;
+    settings.accuracy_tolerance = 1e-300;  // no first EQP is accurate enough
+    ActiveSetSolver solver(o.samples, settings);
+    ASSERT_EQ(solver.solve(p), SolveStatus::numerical_failure) << seed;
+    EXPECT_EQ(solver.info().iterations, 1);
+    const KktResiduals r = compute_kkt_residuals(p, solver.solution());
+    EXPECT_LT(r.bound_violation, kKktTolerance) << seed;
+    EXPECT_LT(r.dynamics_relative, kKktTolerance) << seed;
+  }
+}
+
 TEST(ActiveSet, BadInputIsAStatusWithAMessage) {
   ActiveSetSolver solver(10);
   Problem p = test::random_problem(1, {});

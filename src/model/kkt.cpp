@@ -2,8 +2,215 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace zmpc {
+namespace {
+
+// Both axes at once: lane 0 the x axis, lane 1 the y axis. Every lane computes the scalar
+// expression of one axis, term for term, so that the figures are bit for bit those of the
+// per-axis code (no reassociation).
+using Pair = Eigen::Array2d;
+
+// Entries r and r + 3 of a stacked 6-vector: one row of the state (or of lambda), both axes.
+inline Pair rows(const double* v, int r) { return Pair(v[r], v[r + 3]); }
+inline Pair pair(const double* v) { return Pair(v[0], v[1]); }
+inline double max_of(const Pair& v) { return std::max(v(0), v(1)); }
+// max(max(acc, v_x), v_y): the per-axis fold, in the same order (NaN is dropped the same way).
+inline double fold_max(double acc, const Pair& v) { return std::max(std::max(acc, v(0)), v(1)); }
+// max(a, max(b, c)) per lane, as std::max (Eigen's max keeps its NaN behaviour).
+inline Pair max3(const Pair& a, const Pair& b, const Pair& c) { return a.max(b.max(c)); }
+
+// Equal bits: a value computed from them again would be the same bits.
+inline bool same_bits(double a, double b) {
+  std::uint64_t x, y;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+
+// One interval's coefficients of eq. (1.3), each in both lanes.
+struct PairDynamics {
+  Pair T = Pair::Zero(), a13 = Pair::Zero(), b1 = Pair::Zero(), b2 = Pair::Zero();
+  PairDynamics() = default;
+  explicit PairDynamics(const SampleDynamics& d)
+      : T(Pair::Constant(d.T)), a13(Pair::Constant(d.a13)), b1(Pair::Constant(d.b1)),
+        b2(Pair::Constant(d.b2)) {}
+};
+
+// p.dynamics(k) for k = 0, 1, 2, ... in order, made again only when (T, h, h_next) differ
+// from the previous interval's: walks hold them over runs of samples (the same bits either
+// way). Two slots: the result of at(k - 1) stays valid while at(k) is in use.
+class DynamicsRun {
+ public:
+  explicit DynamicsRun(const Problem& p)
+      : p_(p), T_(p.preview[0].T), h_(p.initial.h), h_next_(p.preview[0].h) {
+    slot_[0] = PairDynamics(p.dynamics(0));
+  }
+  const PairDynamics& first() const { return slot_[0]; }
+  const PairDynamics& at(int k) {
+    const double T = p_.preview[static_cast<std::size_t>(k)].T;
+    const double h = p_.preview[static_cast<std::size_t>(k - 1)].h;
+    const double h_next = p_.preview[static_cast<std::size_t>(k)].h;
+    if (!(same_bits(T, T_) & same_bits(h, h_) & same_bits(h_next, h_next_))) {
+      T_ = T, h_ = h, h_next_ = h_next;
+      current_ ^= 1;
+      slot_[current_] = PairDynamics(SampleDynamics::make(T, h, h_next));
+    }
+    return slot_[current_];
+  }
+
+ private:
+  const Problem& p_;
+  double T_, h_, h_next_;
+  int current_ = 0;
+  PairDynamics slot_[2];
+};
+
+// R(theta_k) in both lanes, cos and sin computed again only when theta changes (walks hold
+// it over a step). With v' = (v_y, v_x): R v = c v + (-s, s) v', R^T v = c v + (s, -s) v'.
+class Rotation {
+ public:
+  explicit Rotation(double theta) { compute(theta); }
+  void set(double theta) {
+    if (!same_bits(theta, theta_)) compute(theta);
+  }
+  Pair apply(const Pair& v) const { return cs_ * v + sn_apply_ * v.reverse(); }
+  Pair apply_transposed(const Pair& v) const { return cs_ * v + sn_transposed_ * v.reverse(); }
+
+ private:
+  void compute(double theta) {
+    const double cs = std::cos(theta), sn = std::sin(theta);
+    theta_ = theta;
+    cs_ = Pair::Constant(cs), sn_apply_ = Pair(-sn, sn), sn_transposed_ = Pair(sn, -sn);
+  }
+  double theta_ = 0.0;
+  Pair cs_, sn_apply_, sn_transposed_;
+};
+
+// The scales of sample k's residuals: the magnitudes of the summed terms, |A| |x| + |B| |u|,
+// |A|^T |lambda| etc. (componentwise backward error), so that a product that cancels does not
+// shrink its own yardstick; each over both axes, as the 6-vector norms of eq. (2.4)-(2.5).
+// They are needed rarely: their inputs are read again rather than kept live.
+double dynamics_scale(const double* xp, const double* x, const double* u, const PairDynamics& in) {
+  const Pair m0 = rows(xp, 0).abs(), m1 = rows(xp, 1).abs(), m2 = rows(xp, 2).abs();
+  const Pair au = pair(u).abs();
+  const Pair e0 = m0 + in.T * m1 + in.a13.abs() * m2 + in.b1.abs() * au;
+  const Pair e1 = m1 + in.T * m2 + in.b2 * au, e2 = m2 + in.T * au;
+  const Pair scale = max3(e0, e1, e2).max(max3(rows(x, 0).abs(), rows(x, 1).abs(), rows(x, 2).abs()));
+  return fold_max(1.0, scale);
+}
+double state_stationarity_scale(const Weights& w, const double* x, const Pair& ref,
+                                const double* l, const double* ln, const double* mu,
+                                const PairDynamics& next) {
+  const Pair n0 = rows(ln, 0).abs(), n1 = rows(ln, 1).abs(), n2 = rows(ln, 2).abs();
+  Pair scale = max3(n0, next.T * n0 + n1, next.a13.abs() * n0 + next.T * n1 + n2);
+  scale = scale.max(pair(mu).abs());
+  scale = scale.max((w.zmp * rows(x, 0) - w.zmp * ref).abs()).max(rows(l, 0).abs());
+  scale = scale.max((w.velocity * rows(x, 1)).abs()).max(rows(l, 1).abs());
+  scale = scale.max((w.acceleration * rows(x, 2)).abs()).max(rows(l, 2).abs());
+  return fold_max(1.0, scale);
+}
+double input_stationarity_scale(const Weights& w, const double* u, const double* l,
+                                const PairDynamics& in) {
+  const Pair coupling =
+      in.b1.abs() * rows(l, 0).abs() + in.b2 * rows(l, 1).abs() + in.T * rows(l, 2).abs();
+  return fold_max(1.0, (w.jerk * pair(u)).abs().max(coupling));
+}
+
+// The figures of samples 1..N (N >= 1) into r, every residual summed into probe. Scalar code
+// per axis, both axes in the two lanes of a Pair (this runs inside every solve as the solvers'
+// self-check). Scales are >= 1, so they are computed only where the ratio could be a new
+// maximum. The maxima of |d|, |st| and |su| skip the 0 of the per-axis fold: they are >= 0
+// or NaN, and a NaN there is in the probe too, which then overrides every figure.
+// Without footstep variables (kShifts false) the shift is left out instead of added as 0.0:
+// only the sign of a zero in the reference can differ, which no figure shows.
+template <bool kShifts>
+void sample_residuals(const Problem& p, const Solution& s, const Weights& w, KktResiduals& r,
+                      double& probe) {
+  const int n = p.size();
+  static constexpr double kZero6[6] = {};  // lambda_{N+1} = 0, eq. (2.5)
+  static const PairDynamics kNone;         // A_N = 0: no coupling after the last sample
+  const Pair w_zmp = Pair::Constant(w.zmp), w_velocity = Pair::Constant(w.velocity);
+  const Pair w_acceleration = Pair::Constant(w.acceleration), w_jerk = Pair::Constant(w.jerk);
+  const Vector6 x0 = p.initial.stacked();
+  DynamicsRun dynamics(p);
+  const PairDynamics* in = &dynamics.first();  // from sample k-1 to k
+  double dynamics_abs = 0.0, dynamics_rel = 0.0, stationarity_abs = 0.0, stationarity_rel = 0.0;
+  double bound_violation = 0.0, complementarity_abs = 0.0, complementarity_rel = 0.0;
+  double sum = probe;
+  Rotation rot(p.preview[0].theta);
+  for (int k = 1; k <= n; ++k) {
+    const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
+    const double* xp = k == 1 ? x0.data() : s.state.col(k - 2).data();  // x_{k-1}
+    const double* x = s.state.col(k - 1).data();
+    const double* l = s.dynamics_multiplier.col(k - 1).data();  // lambda_k
+    const double* uc = s.jerk.col(k - 1).data();
+    const double* muc = s.bound_multiplier.col(k - 1).data();
+    const bool last = k == n;
+    const PairDynamics& next = last ? kNone : dynamics.at(k);
+    const double* ln = last ? kZero6 : s.dynamics_multiplier.col(k).data();  // lambda_{k+1}
+    const Pair u = pair(uc), mu = pair(muc);
+    Pair shift = Pair::Zero();
+    if (kShifts) shift = p.support_shift(k, s.footstep_shift).array();
+    rot.set(q.theta);
+    const Pair ref = kShifts ? Pair(pair(q.zmp_ref.data()) + shift) : pair(q.zmp_ref.data());
+
+    // Dynamics, eq. (2.4): A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k.
+    const Pair xp0 = rows(xp, 0), xp1 = rows(xp, 1), xp2 = rows(xp, 2);
+    const Pair x0k = rows(x, 0), x1k = rows(x, 1), x2k = rows(x, 2);
+    const Pair d0 = xp0 + in->T * xp1 + in->a13 * xp2 + in->b1 * u - x0k;
+    const Pair d1 = xp1 + in->T * xp2 + in->b2 * u - x1k;
+    const Pair d2 = xp2 + in->T * u - x2k;
+    const double dyn = max_of(max3(d0.abs(), d1.abs(), d2.abs()));
+    // Stationarity in x_k, eq. (2.5): Q x + q - lambda_k + A_k^T lambda_{k+1} - Rbar_k mu_k.
+    const Pair l0 = rows(l, 0), l1 = rows(l, 1), l2 = rows(l, 2);
+    const Pair n0 = rows(ln, 0), n1 = rows(ln, 1), n2 = rows(ln, 2);
+    const Pair st0 = w_zmp * x0k - w_zmp * ref - l0 + n0 - rot.apply(mu);
+    const Pair st1 = w_velocity * x1k - l1 + (next.T * n0 + n1);
+    const Pair st2 = w_acceleration * x2k - l2 + (next.a13 * n0 + next.T * n1 + n2);
+    const double st_norm = max_of(max3(st0.abs(), st1.abs(), st2.abs()));
+    // Stationarity in u_{k-1}: w_jerk u + B_{k-1}^T lambda_k.
+    const Pair su = w_jerk * u + in->b1 * l0 + in->b2 * l1 + in->T * l2;
+    const double su_norm = max_of(su.abs());
+    const Pair terms = (d0 + d1 + d2) + (st0 + st1 + st2) + su;
+    sum = sum + terms(0) + terms(1);  // the per-axis order: the same overflow, the same bits
+    dynamics_abs = std::max(dynamics_abs, dyn);
+    stationarity_abs = std::max(stationarity_abs, std::max(st_norm, su_norm));
+    if (!(dyn <= dynamics_rel))
+      dynamics_rel = std::max(dynamics_rel, dyn / dynamics_scale(xp, x, uc, *in));
+    if (!(st_norm <= stationarity_rel))
+      stationarity_rel = std::max(
+          stationarity_rel, st_norm / state_stationarity_scale(w, x, ref, l, ln, muc, next));
+    if (!(su_norm <= stationarity_rel))
+      stationarity_rel =
+          std::max(stationarity_rel, su_norm / input_stationarity_scale(w, uc, l, *in));
+
+    // Bounds on R^T z and complementarity with mu (positive: lower, negative: upper).
+    const Pair local = rot.apply_transposed(kShifts ? Pair(x0k - shift) : x0k);  // R^T (z - shift)
+    sum += local(0) + local(1);
+    const Pair lo = pair(q.zmp_min.data()), hi = pair(q.zmp_max.data());
+    bound_violation = fold_max(bound_violation, (lo - local).max(local - hi));
+    for (int a = 0; a < 2; ++a) {
+      if (muc[a] != 0.0) {
+        const double v = local(a);
+        const double gap = muc[a] > 0.0 ? std::abs(v - lo(a)) : std::abs(hi(a) - v);
+        const double m = std::abs(muc[a]);
+        complementarity_abs = std::max(complementarity_abs, m * gap);
+        complementarity_rel = std::max(complementarity_rel, m * gap / std::max(1.0, m));
+      }
+    }
+    in = &next;
+  }
+  r.dynamics = dynamics_abs, r.dynamics_relative = dynamics_rel;
+  r.stationarity = stationarity_abs, r.stationarity_relative = stationarity_rel;
+  r.bound_violation = bound_violation;
+  r.complementarity = complementarity_abs, r.complementarity_relative = complementarity_rel;
+  probe = sum;
+}
+
+}  // namespace
 
 double KktResiduals::max_relative() const {
   return std::max({stationarity_relative, dynamics_relative, bound_violation,
@@ -25,118 +232,11 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
     r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
     return r;
   }
-  // Scalar code (this runs inside every solve as the solvers' self-check), both axes at once
-  // (o = 0: x, o = 3: y). Scales are >= 1, so they are computed only where the ratio could
-  // be a new maximum. std::max drops NaN: every residual is also summed into `probe`, so
-  // that a NaN or an infinity anywhere in the solution poisons the result.
-  const double q_diag[3] = {w.zmp, w.velocity, w.acceleration};
-  const Vector6 x0 = p.initial.stacked();
-  const double* x_prev = x0.data();
-  SampleDynamics in = p.dynamics(0);  // from sample k-1 to k
+  // std::max drops NaN: every residual is also summed into `probe`, so that a NaN or an
+  // infinity anywhere in the solution poisons the result.
   double probe = 0.0;
-  for (int k = 1; k <= n; ++k) {
-    const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
-    const double* x = s.state.col(k - 1).data();
-    const double* lambda = s.dynamics_multiplier.col(k - 1).data();
-    const double* u = s.jerk.col(k - 1).data();
-    const double* mu = s.bound_multiplier.col(k - 1).data();
-    const bool last = k == n;
-    const SampleDynamics next = last ? SampleDynamics{} : p.dynamics(k);
-    const double* lambda_next = last ? nullptr : s.dynamics_multiplier.col(k).data();
-    const Vector2 shift = footsteps > 0 ? p.support_shift(k, s.footstep_shift) : Vector2::Zero();
-    const double cs = std::cos(q.theta), sn = std::sin(q.theta);  // R(theta_k)
-    const double r_mu[2] = {cs * mu[0] - sn * mu[1], sn * mu[0] + cs * mu[1]};
-    const double ref[2] = {q.zmp_ref.x() + shift.x(), q.zmp_ref.y() + shift.y()};
-
-    double dyn = 0.0, st_norm = 0.0, su_norm = 0.0;
-    double grad[6];  // Q x + q
-    for (int o = 0; o < 6; o += 3) {
-      const int a = o / 3;
-      const double* xp = x_prev + o;
-      const double* xa = x + o;
-      const double* l = lambda + o;
-      // Dynamics, eq. (2.4): A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k.
-      const double d0 = xp[0] + in.T * xp[1] + in.a13 * xp[2] + in.b1 * u[a] - xa[0];
-      const double d1 = xp[1] + in.T * xp[2] + in.b2 * u[a] - xa[1];
-      const double d2 = xp[2] + in.T * u[a] - xa[2];
-      dyn = std::max(dyn, std::max(std::abs(d0), std::max(std::abs(d1), std::abs(d2))));
-      // Stationarity in x_k, eq. (2.5): Q x + q - lambda_k + A_k^T lambda_{k+1} - Rbar_k mu_k.
-      grad[o] = q_diag[0] * xa[0] - w.zmp * ref[a];
-      grad[o + 1] = q_diag[1] * xa[1], grad[o + 2] = q_diag[2] * xa[2];
-      double c0 = 0.0, c1 = 0.0, c2 = 0.0;
-      if (!last) {
-        const double* ln = lambda_next + o;
-        c0 = ln[0], c1 = next.T * ln[0] + ln[1], c2 = next.a13 * ln[0] + next.T * ln[1] + ln[2];
-      }
-      const double st0 = grad[o] - l[0] + c0 - r_mu[a], st1 = grad[o + 1] - l[1] + c1;
-      const double st2 = grad[o + 2] - l[2] + c2;
-      st_norm = std::max(st_norm, std::max(std::abs(st0), std::max(std::abs(st1), std::abs(st2))));
-      // Stationarity in u_{k-1}: w_jerk u + B_{k-1}^T lambda_k.
-      const double su = w.jerk * u[a] + in.b1 * l[0] + in.b2 * l[1] + in.T * l[2];
-      su_norm = std::max(su_norm, std::abs(su));
-      probe += (d0 + d1 + d2) + (st0 + st1 + st2) + su;
-    }
-    r.dynamics = std::max(r.dynamics, dyn);
-    r.stationarity = std::max(r.stationarity, std::max(st_norm, su_norm));
-
-    // The scales: the magnitudes of the summed terms, |A| |x| + |B| |u|, |A|^T |lambda| etc.
-    // (componentwise backward error), so that a product that cancels does not shrink its
-    // own yardstick; each over both axes, as the 6-vector norms of eq. (2.4)-(2.5).
-    if (!(dyn <= r.dynamics_relative)) {
-      double scale = 1.0;
-      for (int o = 0; o < 6; o += 3) {
-        const double* xp = x_prev + o;
-        const double* xa = x + o;
-        const double au = std::abs(u[o / 3]);
-        const double m0 = std::abs(xp[0]), m1 = std::abs(xp[1]), m2 = std::abs(xp[2]);
-        scale = std::max({scale, m0 + in.T * m1 + std::abs(in.a13) * m2 + std::abs(in.b1) * au,
-                          m1 + in.T * m2 + in.b2 * au, m2 + in.T * au, std::abs(xa[0]),
-                          std::abs(xa[1]), std::abs(xa[2])});
-      }
-      r.dynamics_relative = std::max(r.dynamics_relative, dyn / scale);
-    }
-    if (!(st_norm <= r.stationarity_relative)) {
-      double scale = std::max({1.0, std::abs(mu[0]), std::abs(mu[1])});
-      for (int o = 0; o < 6; ++o)
-        scale = std::max(scale, std::max(std::abs(grad[o]), std::abs(lambda[o])));
-      if (!last) {
-        for (int o = 0; o < 6; o += 3) {
-          const double* ln = lambda_next + o;
-          const double n0 = std::abs(ln[0]), n1 = std::abs(ln[1]), n2 = std::abs(ln[2]);
-          scale = std::max({scale, n0, next.T * n0 + n1,
-                            std::abs(next.a13) * n0 + next.T * n1 + n2});
-        }
-      }
-      r.stationarity_relative = std::max(r.stationarity_relative, st_norm / scale);
-    }
-    if (!(su_norm <= r.stationarity_relative)) {
-      double scale = 1.0;
-      for (int o = 0; o < 6; o += 3) {
-        const double* l = lambda + o;
-        scale = std::max({scale, std::abs(w.jerk * u[o / 3]),
-                          std::abs(in.b1) * std::abs(l[0]) + in.b2 * std::abs(l[1]) +
-                              in.T * std::abs(l[2])});
-      }
-      r.stationarity_relative = std::max(r.stationarity_relative, su_norm / scale);
-    }
-
-    // Bounds on R^T z and complementarity with mu (positive: lower, negative: upper).
-    const double zs[2] = {x[0] - shift.x(), x[3] - shift.y()};
-    const double local[2] = {cs * zs[0] + sn * zs[1], -sn * zs[0] + cs * zs[1]};  // R^T (z - shift)
-    probe += local[0] + local[1];
-    for (int a = 0; a < 2; ++a) {
-      const double lo = q.zmp_min(a), hi = q.zmp_max(a), v = local[a];
-      r.bound_violation = std::max(r.bound_violation, std::max(lo - v, v - hi));
-      if (mu[a] != 0.0) {
-        const double gap = mu[a] > 0.0 ? std::abs(v - lo) : std::abs(hi - v);
-        const double m = std::abs(mu[a]);
-        r.complementarity = std::max(r.complementarity, m * gap);
-        r.complementarity_relative = std::max(r.complementarity_relative, m * gap / std::max(1.0, m));
-      }
-    }
-    x_prev = x;
-    in = next;
-  }
+  if (n > 0 && footsteps > 0) sample_residuals<true>(p, s, w, r, probe);
+  if (n > 0 && footsteps == 0) sample_residuals<false>(p, s, w, r, probe);
   // Stationarity in s_i, eq. (7.3): mu_i s_i + sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k) - nu_i
   // with e_k = z_k - zref_k - shift_k; one pass over the samples per footstep (O(N m), no
   // allocation: solvers call this inside solve()).

@@ -1,6 +1,7 @@
 #include "zmpc/model/problem.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 
@@ -54,7 +55,9 @@ bool fail_footstep(ProblemError& e, int footstep, const char* field, double valu
   return false;
 }
 
-bool check_footsteps(ProblemError& e, const Problem& p, const ProblemLimits& lim) {
+// shares_used: some sample names a footstep variable (else no share can be wrong).
+bool check_footsteps(ProblemError& e, const Problem& p, const ProblemLimits& lim,
+                     bool shares_used) {
   const int m = p.footstep_count();
   if (m > lim.max_footsteps)
     return fail(e, -1, "footsteps.size", m, "exceeds max_footsteps");
@@ -76,6 +79,7 @@ bool check_footsteps(ProblemError& e, const Problem& p, const ProblemLimits& lim
                              ">= 0 required (the planned position must be allowed)");
     }
   }
+  if (!shares_used) return true;
   static const char* const index_names[2] = {"footsteps[0].index", "footsteps[1].index"};
   static const char* const share_names[2] = {"footsteps[0].share", "footsteps[1].share"};
   for (int k = 0; k < p.size(); ++k) {
@@ -95,20 +99,33 @@ bool check_footsteps(ProblemError& e, const Problem& p, const ProblemLimits& lim
   return true;
 }
 
+// The limits of sample_ok, clamped to the finite range [-DBL_MAX, DBL_MAX]: a comparison with
+// them is false for NaN and +-inf, so that no separate isfinite is needed, and for a finite
+// value it is the comparison with the limit itself (a NaN limit stays NaN: false).
+struct SampleLimits {
+  double min_T, max_T, min_h, max_h, max_abs, min_relative_b1;
+  explicit SampleLimits(const ProblemLimits& lim)
+      : min_T(std::max(lim.min_T, -DBL_MAX)), max_T(std::min(lim.max_T, DBL_MAX)),
+        min_h(std::max(lim.min_h, -DBL_MAX)), max_h(std::min(lim.max_h, DBL_MAX)),
+        max_abs(std::min(lim.max_abs_coordinate, DBL_MAX)),
+        min_relative_b1(lim.min_relative_b1) {}
+};
+
 // Every check of one preview sample below at once, without branches on the way (check_problem
-// runs inside every solve): true when the sample is valid.
-inline bool sample_ok(const PreviewSample& q, const ProblemLimits& lim) {
-  const double m = lim.max_abs_coordinate;
-  const double a = q.T * q.T * q.T / 6.0, b = q.h * q.T;
-  bool ok = std::isfinite(q.T) & (q.T >= lim.min_T) & (q.T <= lim.max_T);
-  ok &= std::isfinite(q.h) & (q.h >= lim.min_h) & (q.h <= lim.max_h);
+// runs inside every solve): true when the sample is valid. It only gates the named checks, so
+// it must never pass a sample that they would refuse.
+inline bool sample_ok(const PreviewSample& q, const SampleLimits& lim) {
+  const double m = lim.max_abs;
+  const double a = q.T * q.T * q.T / 6.0, b = q.h * q.T;  // as check_controllable
+  bool ok = (q.T >= lim.min_T) & (q.T <= lim.max_T);
+  ok &= (q.h >= lim.min_h) & (q.h <= lim.max_h);
   ok &= std::abs(a - b) > lim.min_relative_b1 * std::max(a, b);
-  ok &= std::isfinite(q.theta) & (std::abs(q.theta) <= m);
+  ok &= std::abs(q.theta) <= m;
   for (int k = 0; k < 2; ++k) {
     const double lo = q.zmp_min(k), hi = q.zmp_max(k);
-    ok &= std::isfinite(q.zmp_ref(k)) & (std::abs(q.zmp_ref(k)) <= m);
-    ok &= (lo == -INFINITY) | (std::isfinite(lo) & (std::abs(lo) <= m));
-    ok &= (hi == INFINITY) | (std::isfinite(hi) & (std::abs(hi) <= m));
+    ok &= std::abs(q.zmp_ref(k)) <= m;
+    ok &= (lo < -DBL_MAX) | (std::abs(lo) <= m);  // -inf or within range
+    ok &= (hi > DBL_MAX) | (std::abs(hi) <= m);   // +inf or within range
     ok &= lo < hi;
   }
   return ok;
@@ -156,9 +173,13 @@ ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
   static const char* const min_names[2] = {"zmp_min.x", "zmp_min.y"};
   static const char* const max_names[2] = {"zmp_max.x", "zmp_max.y"};
   static const char* const ref_names[2] = {"zmp_ref.x", "zmp_ref.y"};
+  const SampleLimits sample_limits(lim);
+  bool shares_used = false;
   for (int i = 0; i < n; ++i) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(i)];
-    if (sample_ok(q, lim)) continue;  // the checks below, only to name what is wrong
+    static_assert(kMaxFootstepsPerSample == 2);
+    shares_used |= (q.footsteps[0].index != -1) | (q.footsteps[1].index != -1);
+    if (sample_ok(q, sample_limits)) continue;  // the checks below, only to name what is wrong
     if (!check_range(e, i, "T", q.T, lim.min_T, lim.max_T, "must lie in [min_T, max_T] seconds") ||
         !check_range(e, i, "h", q.h, lim.min_h, lim.max_h,
                      "must lie in [min_h, max_h] (h = c^z / g, in s^2)") ||
@@ -185,7 +206,7 @@ ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
       }
     }
   }
-  check_footsteps(e, p, lim);
+  check_footsteps(e, p, lim, shares_used);
   return e;
 }
 

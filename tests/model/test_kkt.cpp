@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "random_problem.hpp"
 #include "zmpc/model/kkt.hpp"
@@ -179,6 +180,54 @@ TEST(Kkt, EveryFigureMatchesTheMatrixForm) {
     SCOPED_TRACE("seed " + std::to_string(seed) + ", N = " + std::to_string(p.size()));
     expect_same(compute_kkt_residuals(p, s), reference_residuals(p, s));
   }
+}
+
+// Walking-like problems: T, h and theta held over runs of samples (compute_kkt_residuals then
+// reuses the dynamics coefficients and R(theta) of the previous sample), the runs of each
+// changing at random places, sometimes by as little as 1e-6. Around every change the solution
+// is made 1e3 times worse, so that the samples computed just after a change (fresh values, or
+// a stale one if the reuse were wrong) set every figure; each must equal the matrix form.
+TEST(Kkt, RepeatedSampleDataMatchesTheMatrixForm) {
+  int changes = 0;
+  for (unsigned seed = 1; seed <= 30; ++seed) {
+    test::RandomProblemOptions o;
+    o.samples = 20 + static_cast<int>(seed * 13 % 100);
+    o.outside = 0.3;
+    Problem p = test::random_problem(300 + seed, o);
+    std::srand(seed);
+    // A run ends with probability 1/5; the next value is then the random one or, half of
+    // the time, the last one changed by 1e-6 to 1e-4 (relative for T and h, in rad for theta).
+    auto next = [](double before, double random, bool relative) {
+      if (std::rand() % 5 != 0) return before;
+      if (std::rand() % 2 == 0) return random;
+      const double delta = 1e-6 * (1 + std::rand() % 100);
+      return relative ? before * (1.0 + delta) : before + delta;
+    };
+    std::vector<int> changed;  // samples k whose T, h or theta differ from sample k-1's
+    for (int k = 2; k <= p.size(); ++k) {
+      PreviewSample& q = p.preview[k - 1];
+      const PreviewSample& before = p.preview[k - 2];
+      q.T = next(before.T, q.T, true);
+      q.h = next(before.h, q.h, true);
+      q.theta = next(before.theta, q.theta, false);
+      if (q.T != before.T || q.h != before.h || q.theta != before.theta) changed.push_back(k);
+    }
+    ASSERT_TRUE(check_problem(p).ok);
+    changes += static_cast<int>(changed.size());
+    const Solution base = random_solution(p, seed);
+    for (int k : changed) {
+      // x_{k-1}, x_k, lambda_k and mu_k large: the figures of samples k-1 (A_{k-1}^T lambda_k),
+      // k (A_{k-1} x_{k-1}, B_{k-1}^T lambda_k, R(theta_k)) and k+1 dominate.
+      Solution s = base;
+      s.state.col(k - 2) += 1e3 * Vector6::Random();
+      s.state.col(k - 1) += 1e3 * Vector6::Random();
+      s.dynamics_multiplier.col(k - 1) *= 1e3;
+      s.bound_multiplier.col(k - 1) = 1e3 * Vector2::Random();
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", change at sample " + std::to_string(k));
+      expect_same(compute_kkt_residuals(p, s), reference_residuals(p, s));
+    }
+  }
+  EXPECT_GT(changes, 300);  // the runs did change, at many places
 }
 
 // A NaN or an infinity anywhere in a solution gives infinite residuals, never small ones.

@@ -1,7 +1,10 @@
 // Validation names the field, the sample and the value of the first bad entry.
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -49,6 +52,114 @@ TEST(Problem, ErrorsNameFieldSampleAndValue) {
     p.preview[9].h = 0.3 * 0.3 / 6.0;
   });
   EXPECT_EQ(singular.rfind("preview[9].T = 0.29999999999999999: T^3/6 - h*T", 0), 0u) << singular;
+}
+
+// "preview[i].field = value: " as check_problem prints it (%.17g).
+std::string named(int sample, const char* field, double value) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "preview[%d].%s = %.17g: ", sample, field, value);
+  return buf;
+}
+
+// Every single-field corruption (NaN, +-inf, out of range) of a random valid problem is
+// reported with that field, that sample and that value, whichever sample it hits: the
+// one-pass check of valid samples (sample_ok) must never let one through.
+TEST(Problem, EverySingleFieldCorruptionIsNamed) {
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  struct Field {
+    const char* name;
+    double& (*at)(PreviewSample&);
+    std::vector<double> bad;
+  };
+  const std::vector<Field> fields = {
+      {"T", [](PreviewSample& q) -> double& { return q.T; }, {nan, inf, -inf, 0.0, -0.02, 10.5}},
+      {"h", [](PreviewSample& q) -> double& { return q.h; }, {nan, inf, -inf, 0.0, -1e-3, 10.5}},
+      {"theta", [](PreviewSample& q) -> double& { return q.theta; }, {nan, inf, -inf, 2e6, -2e6}},
+      {"zmp_ref.x", [](PreviewSample& q) -> double& { return q.zmp_ref.x(); },
+       {nan, inf, -inf, 2e6, -2e6}},
+      {"zmp_ref.y", [](PreviewSample& q) -> double& { return q.zmp_ref.y(); },
+       {nan, inf, -inf, 2e6, -2e6}},
+      // -inf is a valid lower bound, +inf a valid upper bound.
+      {"zmp_min.x", [](PreviewSample& q) -> double& { return q.zmp_min.x(); }, {nan, inf, -2e6}},
+      {"zmp_min.y", [](PreviewSample& q) -> double& { return q.zmp_min.y(); }, {nan, inf, -2e6}},
+      {"zmp_max.x", [](PreviewSample& q) -> double& { return q.zmp_max.x(); }, {nan, -inf, 2e6}},
+      {"zmp_max.y", [](PreviewSample& q) -> double& { return q.zmp_max.y(); }, {nan, -inf, 2e6}},
+  };
+  int cases = 0;
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    test::RandomProblemOptions o;
+    o.samples = 30;
+    Problem reference = test::random_problem(200 + seed, o);
+    if (seed % 2 == 1) {  // infinite bounds elsewhere must not hide anything
+      reference.preview[3].zmp_min.x() = -inf;
+      reference.preview[5].zmp_max.y() = inf;
+    }
+    ASSERT_TRUE(check_problem(reference).ok);
+    for (int i = 0; i < reference.size(); ++i) {
+      for (const Field& f : fields) {
+        for (double v : f.bad) {
+          Problem p = reference;
+          f.at(p.preview[i]) = v;
+          const ProblemError e = check_problem(p);
+          const std::string want = named(i, f.name, v);
+          ASSERT_FALSE(e.ok) << want;
+          EXPECT_EQ(e.sample, i) << e.message;
+          EXPECT_TRUE(std::isnan(v) ? std::isnan(e.value) : e.value == v) << e.message;
+          EXPECT_EQ(std::string(e.message).rfind(want, 0), 0u)
+              << "wanted \"" << want << "\", got \"" << e.message << "\"";
+          ++cases;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, 4 * 30 * (6 + 6 + 3 * 5 + 4 * 3));
+}
+
+// Limits that are themselves infinite or NaN: a NaN or infinite value is still refused (the
+// one-pass check clamps the limits to the finite range), a NaN limit refuses every value.
+TEST(Problem, InfiniteAndNanLimits) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const Problem reference = test::random_problem(5, {});
+  ProblemLimits open;
+  open.max_T = inf, open.min_T = -inf, open.max_h = inf, open.max_abs_coordinate = inf;
+  ASSERT_TRUE(check_problem(reference, open).ok);
+  Problem p = reference;
+  p.preview[6].T = inf;
+  EXPECT_EQ(std::string(check_problem(p, open).message), "preview[6].T = inf: must be finite");
+  p = reference;
+  p.preview[7].h = inf;
+  EXPECT_EQ(std::string(check_problem(p, open).message), "preview[7].h = inf: must be finite");
+  p = reference;
+  p.preview[8].theta = -inf;
+  EXPECT_EQ(std::string(check_problem(p, open).message),
+            "preview[8].theta = -inf: must be finite");
+  p = reference;
+  p.preview[9].zmp_min.y() = 1e300;
+  p.preview[9].zmp_max.y() = 2e300;
+  EXPECT_TRUE(check_problem(p, open).ok);  // within an infinite max_abs_coordinate
+  ProblemLimits nan_limit;
+  nan_limit.max_T = std::nan("");
+  const ProblemError e = check_problem(reference, nan_limit);
+  EXPECT_FALSE(e.ok);
+  EXPECT_EQ(e.sample, 0);
+  EXPECT_EQ(std::string(e.message).rfind("preview[0].T = ", 0), 0u) << e.message;
+}
+
+// Footstep shares are checked (after every sample) also when the problem has no footstep
+// variables: a sample naming one is an error.
+TEST(Problem, FootstepSharesWithoutVariables) {
+  Problem p = test::random_problem(6, {});
+  ASSERT_TRUE(p.footsteps.empty());
+  p.preview[11].footsteps[1] = {0, 1.0};
+  EXPECT_EQ(std::string(check_problem(p).message).rfind("preview[11].footsteps[1].index = 0: ", 0),
+            0u)
+      << check_problem(p).message;
+  p.preview[4].footsteps[0] = {-2, 1.0};
+  EXPECT_EQ(std::string(check_problem(p).message).rfind("preview[4].footsteps[0].index = -2: ", 0),
+            0u)
+      << check_problem(p).message;
+  p.preview[20].T = -1.0;  // a sample's own fields come first
+  EXPECT_EQ(std::string(check_problem(p).message).rfind("preview[20].T = -1: ", 0), 0u);
 }
 
 TEST(Problem, InfiniteBoundsAreAllowedOnTheirOwnSide) {

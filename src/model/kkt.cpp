@@ -180,7 +180,9 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
     stationarity_abs = std::max(stationarity_abs, std::max(st_norm, su_norm));
     if (!(dyn <= dynamics_rel))
       dynamics_rel = std::max(dynamics_rel, dyn / dynamics_scale(xp, x, uc, *in));
-    if (!(st_norm <= stationarity_rel))
+    // The scale is at least max(1, |lambda_k|), and a rounded quotient does not grow with its
+    // divisor: most samples are ruled out by that, with the same result.
+    if (!(st_norm / fold_max(1.0, max3(l0.abs(), l1.abs(), l2.abs())) <= stationarity_rel))
       stationarity_rel = std::max(
           stationarity_rel, st_norm / state_stationarity_scale(w, x, ref, l, ln, muc, next));
     if (!(su_norm <= stationarity_rel))

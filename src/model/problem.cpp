@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 namespace zmpc {
 namespace {
@@ -131,6 +133,25 @@ inline bool sample_ok(const PreviewSample& q, const SampleLimits& lim) {
   return ok;
 }
 
+// Equal bits: every check of them has the same outcome.
+inline bool same_bits(double a, double b) {
+  std::uint64_t x, y;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+
+// q has the T, h, theta and bounds of r (walks hold them over a step): then every check of
+// sample_ok but the reference's has r's outcome.
+inline bool same_shape(const PreviewSample& q, const PreviewSample& r) {
+  return same_bits(q.T, r.T) && same_bits(q.h, r.h) && same_bits(q.theta, r.theta) &&
+         same_bits(q.zmp_min.x(), r.zmp_min.x()) && same_bits(q.zmp_min.y(), r.zmp_min.y()) &&
+         same_bits(q.zmp_max.x(), r.zmp_max.x()) && same_bits(q.zmp_max.y(), r.zmp_max.y());
+}
+inline bool reference_ok(const PreviewSample& q, const SampleLimits& lim) {
+  return (std::abs(q.zmp_ref.x()) <= lim.max_abs) & (std::abs(q.zmp_ref.y()) <= lim.max_abs);
+}
+
 }  // namespace
 
 Vector2 FootstepVariable::world_shift(const Vector2& s) const {
@@ -175,11 +196,16 @@ ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
   static const char* const ref_names[2] = {"zmp_ref.x", "zmp_ref.y"};
   const SampleLimits sample_limits(lim);
   bool shares_used = false;
+  const PreviewSample* passed = nullptr;  // the last sample that sample_ok passed
   for (int i = 0; i < n; ++i) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(i)];
     static_assert(kMaxFootstepsPerSample == 2);
     shares_used |= (q.footsteps[0].index != -1) | (q.footsteps[1].index != -1);
-    if (sample_ok(q, sample_limits)) continue;  // the checks below, only to name what is wrong
+    if (passed && same_shape(q, *passed) ? reference_ok(q, sample_limits)
+                                         : sample_ok(q, sample_limits)) {
+      passed = &q;
+      continue;
+    }  // the checks below, only to name what is wrong
     if (!check_range(e, i, "T", q.T, lim.min_T, lim.max_T, "must lie in [min_T, max_T] seconds") ||
         !check_range(e, i, "h", q.h, lim.min_h, lim.max_h,
                      "must lie in [min_h, max_h] (h = c^z / g, in s^2)") ||

@@ -85,16 +85,24 @@ TEST(Problem, EverySingleFieldCorruptionIsNamed) {
       {"zmp_max.x", [](PreviewSample& q) -> double& { return q.zmp_max.x(); }, {nan, -inf, 2e6}},
       {"zmp_max.y", [](PreviewSample& q) -> double& { return q.zmp_max.y(); }, {nan, -inf, 2e6}},
   };
-  int cases = 0;
+  int cases = 0, repeated = 0;
   for (std::uint64_t seed = 0; seed < 4; ++seed) {
     test::RandomProblemOptions o;
     o.samples = 30;
+    // Walking-like half of the time: T and h constant, theta and the bounds held over each
+    // rectangle, so that most samples repeat the previous one's but for the reference.
+    o.uniform_T = o.constant_h = seed < 2;
     Problem reference = test::random_problem(200 + seed, o);
     if (seed % 2 == 1) {  // infinite bounds elsewhere must not hide anything
       reference.preview[3].zmp_min.x() = -inf;
       reference.preview[5].zmp_max.y() = inf;
     }
     ASSERT_TRUE(check_problem(reference).ok);
+    for (int i = 1; i < reference.size(); ++i) {
+      const PreviewSample &q = reference.preview[i], &r = reference.preview[i - 1];
+      repeated += q.T == r.T && q.h == r.h && q.theta == r.theta && q.zmp_min == r.zmp_min &&
+                  q.zmp_max == r.zmp_max;
+    }
     for (int i = 0; i < reference.size(); ++i) {
       for (const Field& f : fields) {
         for (double v : f.bad) {
@@ -113,6 +121,7 @@ TEST(Problem, EverySingleFieldCorruptionIsNamed) {
     }
   }
   EXPECT_EQ(cases, 4 * 30 * (6 + 6 + 3 * 5 + 4 * 3));
+  EXPECT_GT(repeated, 30);
 }
 
 // Limits that are themselves infinite or NaN: a NaN or infinite value is still refused (the

@@ -89,6 +89,37 @@ class Rotation {
   Pair cs_, sn_apply_, sn_transposed_;
 };
 
+// Per footstep variable i, for one call: R(theta_i) and Delta r_i = R(theta_i) s_i (as
+// FootstepVariable::world_shift, term for term), and the sums of its stationarity, eq. (7.3).
+// Left uninitialised by default (arrays of them cost nothing without footsteps).
+struct FootstepRows {
+  double cs, sn;
+  Pair world;   // Delta r_i
+  Pair sum;     // sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k)
+  double terms; // max_k a_ki max(|w_zmp e_k|, |mu_k|): its scale
+  FootstepRows() = default;
+  FootstepRows(const FootstepVariable& f, const double* s)
+      : cs(std::cos(f.theta)), sn(std::sin(f.theta)),
+        world(cs * s[0] - sn * s[1], sn * s[0] + cs * s[1]), sum(Pair::Zero()), terms(0.0) {}
+  // R_i^T v = (c v_x + s v_y, -s v_x + c v_y).
+  Pair apply_transposed(const Pair& v) const {
+    return Pair(cs * v(0) + sn * v(1), -sn * v(0) + cs * v(1));
+  }
+};
+
+// Problem::support_shift(k, s) from the footsteps' Delta r_i, the same operations in the
+// same order (the same bits): shift_k = sum of a_ki Delta r_i over the shares of sample k.
+inline Pair support_shift(const PreviewSample& q, const FootstepRows* feet) {
+  Pair d = Pair::Zero();
+  for (const FootstepShare& f : q.footsteps)
+    if (f.index >= 0) d += f.share * feet[f.index].world;
+  return d;
+}
+inline void footstep_rows(const Problem& p, const Solution& s, FootstepRows* feet) {
+  for (int i = 0; i < p.footstep_count(); ++i)
+    feet[i] = FootstepRows(p.footsteps[static_cast<std::size_t>(i)], s.footstep_shift.col(i).data());
+}
+
 // The scales of sample k's residuals: the magnitudes of the summed terms, |A| |x| + |B| |u|,
 // |A|^T |lambda| etc. (componentwise backward error), so that a product that cancels does not
 // shrink its own yardstick; each over both axes, as the 6-vector norms of eq. (2.4)-(2.5).
@@ -125,10 +156,12 @@ double input_stationarity_scale(const Weights& w, const double* u, const double*
 // maximum. The maxima of |d|, |st| and |su| skip the 0 of the per-axis fold: they are >= 0
 // or NaN, and a NaN there is in the probe too, which then overrides every figure.
 // Without footstep variables (kShifts false) the shift is left out instead of added as 0.0:
-// only the sign of a zero in the reference can differ, which no figure shows.
+// only the sign of a zero in the reference can differ, which no figure shows. With them, the
+// footsteps' stationarity sums of eq. (7.3) are accumulated in the same pass (into feet).
 template <bool kShifts>
-void sample_residuals(const Problem& p, const Solution& s, const Weights& w, KktResiduals& r,
-                      double& probe) {
+void sample_residuals(const Problem& p, const Solution& s,
+                                                const Weights& w, KktResiduals& r,
+                      double& probe, FootstepRows* feet) {
   const int n = p.size();
   static constexpr double kZero6[6] = {};  // lambda_{N+1} = 0, eq. (2.5)
   static const PairDynamics kNone;         // A_N = 0: no coupling after the last sample
@@ -138,7 +171,8 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
   DynamicsRun dynamics(p);
   const PairDynamics* in = &dynamics.first();  // from sample k-1 to k
   double dynamics_abs = 0.0, dynamics_rel = 0.0, stationarity_abs = 0.0, stationarity_rel = 0.0;
-  double bound_violation = 0.0, complementarity_abs = 0.0, complementarity_rel = 0.0;
+  double bound_violation = 0.0;  // complementarity: rarely updated, kept in r (registers are short)
+  r.complementarity = 0.0, r.complementarity_relative = 0.0;
   double sum = probe;
   Rotation rot(p.preview[0].theta);
   for (int k = 1; k <= n; ++k) {
@@ -153,7 +187,7 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
     const double* ln = last ? kZero6 : s.dynamics_multiplier.col(k).data();  // lambda_{k+1}
     const Pair u = pair(uc), mu = pair(muc);
     Pair shift = Pair::Zero();
-    if (kShifts) shift = p.support_shift(k, s.footstep_shift).array();
+    if (kShifts) shift = support_shift(q, feet);
     rot.set(q.theta);
     const Pair ref = kShifts ? Pair(pair(q.zmp_ref.data()) + shift) : pair(q.zmp_ref.data());
 
@@ -189,6 +223,20 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
       stationarity_rel =
           std::max(stationarity_rel, su_norm / input_stationarity_scale(w, uc, l, *in));
 
+    // Eq. (7.3), the terms of sample k for each footstep i it names: a_ki R_i^T (R_k mu_k -
+    // w_zmp e_k), e_k = z_k - zref_k - shift_k, in the order of the per-footstep loop.
+    if (kShifts) {
+      const Pair e = w_zmp * (x0k - pair(q.zmp_ref.data()) - shift);
+      const Pair t = rot.apply(mu) - e;
+      const double e_max = max_of(e.abs()), mu_max = max_of(mu.abs());
+      for (const FootstepShare& f : q.footsteps) {
+        if (f.index < 0) continue;
+        FootstepRows& g = feet[f.index];
+        g.sum += f.share * g.apply_transposed(t);
+        g.terms = std::max(std::max(g.terms, f.share * e_max), f.share * mu_max);
+      }
+    }
+
     // Bounds on R^T z and complementarity with mu (positive: lower, negative: upper).
     const Pair local = rot.apply_transposed(kShifts ? Pair(x0k - shift) : x0k);  // R^T (z - shift)
     sum += local(0) + local(1);
@@ -199,8 +247,9 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
         const double v = local(a);
         const double gap = muc[a] > 0.0 ? std::abs(v - lo(a)) : std::abs(hi(a) - v);
         const double m = std::abs(muc[a]);
-        complementarity_abs = std::max(complementarity_abs, m * gap);
-        complementarity_rel = std::max(complementarity_rel, m * gap / std::max(1.0, m));
+        r.complementarity = std::max(r.complementarity, m * gap);
+        r.complementarity_relative =
+            std::max(r.complementarity_relative, m * gap / std::max(1.0, m));
       }
     }
     in = &next;
@@ -208,8 +257,61 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
   r.dynamics = dynamics_abs, r.dynamics_relative = dynamics_rel;
   r.stationarity = stationarity_abs, r.stationarity_relative = stationarity_rel;
   r.bound_violation = bound_violation;
-  r.complementarity = complementarity_abs, r.complementarity_relative = complementarity_rel;
   probe = sum;
+}
+
+// The figures of a problem with footstep variables: those of its samples (with shifts) and
+// those of its footsteps' stationarity and bounds.
+void footstep_residuals(const Problem& p, const Solution& s, const Weights& w,
+                        KktResiduals& r, double& probe) {
+  // footsteps <= kMaxFootstepVariables here: the solution's shift columns are bounded by it.
+  FootstepRows feet[kMaxFootstepVariables];
+  footstep_rows(p, s, feet);
+  if (p.size() > 0) sample_residuals<true>(p, s, w, r, probe, feet);
+  // Stationarity in s_i, eq. (7.3): mu_i s_i + sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k) - nu_i,
+  // the sums accumulated by sample_residuals in its one pass over the samples (O(N + m), no
+  // allocation: solvers call this inside solve()).
+  for (int i = 0; i < p.footstep_count(); ++i) {
+    const FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
+    const Vector2 sum(feet[i].sum(0), feet[i].sum(1));
+    const double terms = feet[i].terms;
+    const Vector2 si = s.footstep_shift.col(i), nu = s.footstep_multiplier.col(i);
+    const Vector2 g = f.weight * si + sum - nu;
+    probe += g.sum() + si.sum();
+    const double scale = std::max({1.0, f.weight * si.cwiseAbs().maxCoeff(), terms,
+                                   nu.cwiseAbs().maxCoeff()});
+    r.stationarity = std::max(r.stationarity, g.lpNorm<Eigen::Infinity>());
+    r.stationarity_relative = std::max(r.stationarity_relative, g.lpNorm<Eigen::Infinity>() / scale);
+    for (int a = 0; a < 2; ++a) {
+      const double lo = f.shift_min(a), hi = f.shift_max(a), v = si(a);
+      r.bound_violation = std::max({r.bound_violation, lo - v, v - hi});
+      const double gap = nu(a) > 0.0 ? std::abs(v - lo) : nu(a) < 0.0 ? std::abs(hi - v) : 0.0;
+      const double mabs = std::abs(nu(a));
+      if (mabs > 0.0) {
+        r.complementarity = std::max(r.complementarity, mabs * gap);
+        r.complementarity_relative =
+            std::max(r.complementarity_relative, mabs * gap / std::max(1.0, mabs));
+      }
+    }
+  }
+}
+
+// The samples' terms of the objective, eq. (2.1), with the references moved by the shifts
+// (eq. 7.1) when kShifts.
+template <bool kShifts>
+double sample_objective(const Problem& p, const Solution& s, const FootstepRows* feet) {
+  const Weights& w = p.weights;
+  double f = 0.0;
+  for (int k = 1; k <= p.size(); ++k) {
+    const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
+    f += 0.5 * w.jerk * s.jerk.col(k - 1).squaredNorm();
+    Vector2 shift = Vector2::Zero();
+    if (kShifts) shift = support_shift(q, feet).matrix();
+    f += 0.5 * w.zmp * (s.zmp(k) - q.zmp_ref - shift).squaredNorm();
+    f += 0.5 * w.velocity * s.velocity(k).squaredNorm();
+    f += 0.5 * w.acceleration * s.acceleration(k).squaredNorm();
+  }
+  return f;
 }
 
 }  // namespace
@@ -237,48 +339,8 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
   // std::max drops NaN: every residual is also summed into `probe`, so that a NaN or an
   // infinity anywhere in the solution poisons the result.
   double probe = 0.0;
-  if (n > 0 && footsteps > 0) sample_residuals<true>(p, s, w, r, probe);
-  if (n > 0 && footsteps == 0) sample_residuals<false>(p, s, w, r, probe);
-  // Stationarity in s_i, eq. (7.3): mu_i s_i + sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k) - nu_i
-  // with e_k = z_k - zref_k - shift_k; one pass over the samples per footstep (O(N m), no
-  // allocation: solvers call this inside solve()).
-  for (int i = 0; i < footsteps; ++i) {
-    const FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
-    const double ci = std::cos(f.theta), si_ = std::sin(f.theta);
-    Vector2 sum = Vector2::Zero();
-    double terms = 0.0;
-    for (int k = 1; k <= n; ++k) {
-      const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
-      for (const FootstepShare& share : q.footsteps) {
-        if (share.index != i) continue;
-        const Vector2 e = w.zmp * (s.zmp(k) - q.zmp_ref - p.support_shift(k, s.footstep_shift));
-        const Vector2 mu = s.bound_multiplier.col(k - 1);
-        const double cs = std::cos(q.theta), sn = std::sin(q.theta);
-        const Vector2 t = Vector2(cs * mu.x() - sn * mu.y(), sn * mu.x() + cs * mu.y()) - e;
-        sum += share.share * Vector2(ci * t.x() + si_ * t.y(), -si_ * t.x() + ci * t.y());
-        terms = std::max({terms, share.share * e.cwiseAbs().maxCoeff(),
-                          share.share * mu.cwiseAbs().maxCoeff()});
-      }
-    }
-    const Vector2 si = s.footstep_shift.col(i), nu = s.footstep_multiplier.col(i);
-    const Vector2 g = f.weight * si + sum - nu;
-    probe += g.sum() + si.sum();
-    const double scale = std::max({1.0, f.weight * si.cwiseAbs().maxCoeff(), terms,
-                                   nu.cwiseAbs().maxCoeff()});
-    r.stationarity = std::max(r.stationarity, g.lpNorm<Eigen::Infinity>());
-    r.stationarity_relative = std::max(r.stationarity_relative, g.lpNorm<Eigen::Infinity>() / scale);
-    for (int a = 0; a < 2; ++a) {
-      const double lo = f.shift_min(a), hi = f.shift_max(a), v = si(a);
-      r.bound_violation = std::max({r.bound_violation, lo - v, v - hi});
-      const double gap = nu(a) > 0.0 ? std::abs(v - lo) : nu(a) < 0.0 ? std::abs(hi - v) : 0.0;
-      const double mabs = std::abs(nu(a));
-      if (mabs > 0.0) {
-        r.complementarity = std::max(r.complementarity, mabs * gap);
-        r.complementarity_relative =
-            std::max(r.complementarity_relative, mabs * gap / std::max(1.0, mabs));
-      }
-    }
-  }
+  if (footsteps > 0) footstep_residuals(p, s, w, r, probe);
+  if (n > 0 && footsteps == 0) sample_residuals<false>(p, s, w, r, probe, nullptr);
   // NaN anywhere must not read as a small residual.
   if (!std::isfinite(probe)) {
     r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
@@ -295,17 +357,10 @@ double objective(const Problem& p, const Solution& s) {
   if (s.size() != p.size() || s.jerk.cols() != p.size() ||
       s.footstep_count() != p.footstep_count())
     return std::nan("");  // the solution does not belong to this problem
-  const Weights& w = p.weights;
-  double f = 0.0;
-  for (int k = 1; k <= p.size(); ++k) {
-    const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
-    f += 0.5 * w.jerk * s.jerk.col(k - 1).squaredNorm();
-    const Vector2 shift =
-        p.footstep_count() > 0 ? p.support_shift(k, s.footstep_shift) : Vector2::Zero();
-    f += 0.5 * w.zmp * (s.zmp(k) - q.zmp_ref - shift).squaredNorm();
-    f += 0.5 * w.velocity * s.velocity(k).squaredNorm();
-    f += 0.5 * w.acceleration * s.acceleration(k).squaredNorm();
-  }
+  if (p.footstep_count() == 0) return sample_objective<false>(p, s, nullptr);
+  FootstepRows feet[kMaxFootstepVariables];  // Delta r_i once, not per sample
+  footstep_rows(p, s, feet);
+  double f = sample_objective<true>(p, s, feet);
   for (int i = 0; i < p.footstep_count(); ++i)
     f += 0.5 * p.footsteps[static_cast<std::size_t>(i)].weight *
          s.footstep_shift.col(i).squaredNorm();

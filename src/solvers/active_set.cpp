@@ -407,24 +407,25 @@ bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
   // of a fixed component does not move (V_c = G_c there).
   reduced.setZero(nf, nf);
   reduced_rhs.setZero(nf);
+  Vector6 jac[kMaxShiftComponents], weighted[kMaxShiftComponents];  // J_c of sample k
   for (int k = 1; k <= n; ++k) {
     Vector6 base = cbar_next.col(k - 1);
     base(0) -= ref(0, k - 1) + off(0, k - 1);
     base(3) -= ref(1, k - 1) + off(1, k - 1);
+    const Vector2 u_base = u_next.col(k - 1);
     for (int j = 0; j < nf; ++j) {
       const int cj = free_component[j];
-      Vector6 jj = sens_cbar[static_cast<std::size_t>(cj)].col(k - 1);
-      const Vector2 gj = share_column(k, cj);
-      jj(0) -= gj.x(), jj(3) -= gj.y();
-      const Vector6 wj = weight.cwiseProduct(jj);
-      const Vector2 uj = sens_u[static_cast<std::size_t>(cj)].col(k - 1);
-      reduced_rhs(j) += wj.dot(base) + w_jerk * uj.dot(u_next.col(k - 1));
+      jac[j] = sens_cbar[static_cast<std::size_t>(cj)].col(k - 1);
+      const Vector2 g = share_column(k, cj);
+      jac[j](0) -= g.x(), jac[j](3) -= g.y();
+      weighted[j] = weight.cwiseProduct(jac[j]);
+    }
+    for (int j = 0; j < nf; ++j) {
+      const Vector2 uj = w_jerk * sens_u[static_cast<std::size_t>(free_component[j])].col(k - 1);
+      reduced_rhs(j) += weighted[j].dot(base) + uj.dot(u_base);
       for (int l = 0; l <= j; ++l) {
-        const int cl = free_component[l];
-        Vector6 jl = sens_cbar[static_cast<std::size_t>(cl)].col(k - 1);
-        const Vector2 gl = share_column(k, cl);
-        jl(0) -= gl.x(), jl(3) -= gl.y();
-        reduced(j, l) += wj.dot(jl) + w_jerk * uj.dot(sens_u[static_cast<std::size_t>(cl)].col(k - 1));
+        reduced(j, l) += weighted[j].dot(jac[l]) +
+                         uj.dot(sens_u[static_cast<std::size_t>(free_component[l])].col(k - 1));
       }
     }
   }

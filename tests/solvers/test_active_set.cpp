@@ -85,6 +85,8 @@ TEST(ActiveSet, ZeroAccelerationWeightUsesRegularisation) {
     const double allowed = eps * s.state({2, 5}, Eigen::all).lpNorm<Eigen::Infinity>() +
                            kKktTolerance * 10.0;
     EXPECT_LT(r.stationarity, allowed) << seed;
+    // The reported objective is f itself, without the regularisation term.
+    EXPECT_NEAR(solver.info().objective, objective(p, s), 1e-12 * std::abs(objective(p, s)));
     EXPECT_LT(r.dynamics_relative, kKktTolerance);
     EXPECT_LT(r.bound_violation, kKktTolerance);
     EXPECT_LT(r.complementarity_relative, kKktTolerance);

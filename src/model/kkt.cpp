@@ -117,7 +117,8 @@ inline Pair support_shift(const PreviewSample& q, const FootstepRows* feet) {
 }
 inline void footstep_rows(const Problem& p, const Solution& s, FootstepRows* feet) {
   for (int i = 0; i < p.footstep_count(); ++i)
-    feet[i] = FootstepRows(p.footsteps[static_cast<std::size_t>(i)], s.footstep_shift.col(i).data());
+    feet[i] =
+        FootstepRows(p.footsteps[static_cast<std::size_t>(i)], s.footstep_shift.col(i).data());
 }
 
 // The scales of sample k's residuals: the magnitudes of the summed terms, |A| |x| + |B| |u|,

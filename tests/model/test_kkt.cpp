@@ -230,6 +230,161 @@ TEST(Kkt, RepeatedSampleDataMatchesTheMatrixForm) {
   EXPECT_GT(changes, 300);  // the runs did change, at many places
 }
 
+// The footstep rows of eq. (7.3), written as a plain O(N m) loop (footstep outer, samples
+// inner, rotation matrices), as a reference for the one pass of compute_kkt_residuals: the
+// stationarity in s_i and its scale (the magnitudes of its terms), the bounds on s_i and
+// their complementarity with nu_i, folded into r (the sample rows' figures).
+void add_reference_footstep_rows(const Problem& p, const Solution& s, KktResiduals& r) {
+  const double w_zmp = p.weights.zmp;
+  for (int i = 0; i < p.footstep_count(); ++i) {
+    const FootstepVariable& f = p.footsteps[i];
+    const Eigen::Matrix2d r_i = Eigen::Rotation2Dd(f.theta).matrix();
+    Vector2 sum = Vector2::Zero();
+    double terms = 0.0;
+    for (int k = 1; k <= p.size(); ++k) {
+      const PreviewSample& q = p.preview[k - 1];
+      for (const FootstepShare& share : q.footsteps) {
+        if (share.index != i) continue;
+        const Vector2 e = s.zmp(k) - q.zmp_ref - p.support_shift(k, s.footstep_shift);
+        const Vector2 mu = s.bound_multiplier.col(k - 1);
+        const Eigen::Matrix2d r_k = Eigen::Rotation2Dd(q.theta).matrix();
+        sum += share.share * r_i.transpose() * (r_k * mu - w_zmp * e);
+        terms = std::max({terms, share.share * (w_zmp * e).cwiseAbs().maxCoeff(),
+                          share.share * mu.cwiseAbs().maxCoeff()});
+      }
+    }
+    const Vector2 si = s.footstep_shift.col(i), nu = s.footstep_multiplier.col(i);
+    const Vector2 g = f.weight * si + sum - nu;
+    const double scale =
+        std::max({1.0, f.weight * si.cwiseAbs().maxCoeff(), terms, nu.cwiseAbs().maxCoeff()});
+    r.stationarity = std::max(r.stationarity, g.cwiseAbs().maxCoeff());
+    r.stationarity_relative = std::max(r.stationarity_relative, g.cwiseAbs().maxCoeff() / scale);
+    for (int a = 0; a < 2; ++a) {
+      r.bound_violation =
+          std::max({r.bound_violation, f.shift_min(a) - si(a), si(a) - f.shift_max(a)});
+      const double gap = nu(a) > 0.0   ? std::abs(si(a) - f.shift_min(a))
+                         : nu(a) < 0.0 ? std::abs(f.shift_max(a) - si(a))
+                                       : 0.0;
+      const double m = std::abs(nu(a));
+      r.complementarity = std::max(r.complementarity, m * gap);
+      r.complementarity_relative =
+          std::max(r.complementarity_relative, m * gap / std::max(1.0, m));
+    }
+  }
+}
+
+double uniform(double lo, double hi) { return lo + (hi - lo) * std::rand() / RAND_MAX; }
+
+// A walking-like problem with m footstep variables: runs of samples in single support on
+// footstep i (share 1, or a share in (0, 1) alone after the fixed support), double supports
+// naming two footsteps with shares (1 - t, t) in either slot order, samples with none; the
+// samples' theta held over runs, the footsteps' theta sometimes equal to another's.
+Problem random_footstep_problem(unsigned seed, int m) {
+  test::RandomProblemOptions o;
+  o.samples = 1 + static_cast<int>(seed * 37 % 110);
+  o.outside = 0.3;
+  Problem p = test::random_problem(900 + seed, o);
+  std::srand(seed);
+  p.footsteps.resize(static_cast<std::size_t>(m));
+  for (int i = 0; i < m; ++i) {
+    FootstepVariable& f = p.footsteps[i];
+    f.theta = i > 0 && std::rand() % 3 == 0 ? p.footsteps[i - 1].theta : uniform(-3.0, 3.0);
+    f.weight = std::pow(10.0, uniform(1.0, 6.0));
+    f.shift_min = Vector2(-uniform(0.0, 0.3), std::rand() % 5 == 0 ? -INFINITY : -0.05);
+    f.shift_max = Vector2(uniform(0.0, 0.3), std::rand() % 5 == 0 ? INFINITY : 0.05);
+  }
+  for (int k = 1; k <= p.size(); ++k) {
+    PreviewSample& q = p.preview[k - 1];
+    if (k > 1 && std::rand() % 4 != 0) q.theta = p.preview[k - 2].theta;  // runs of theta
+    q.footsteps = {};
+    const int kind = std::rand() % 6, a = std::rand() % m;
+    if (kind == 0) continue;  // fixed support
+    const double t = uniform(0.01, 0.99);
+    if (kind <= 2) q.footsteps[0] = {a, 1.0};
+    if (kind == 3) q.footsteps[std::rand() % 2] = {a, t};  // a share alone, either slot
+    if (kind >= 4 && m == 1) q.footsteps[1] = {a, 1.0};
+    if (kind >= 4 && m > 1) {  // double support between a and another footstep
+      const int b = (a + 1 + std::rand() % (m - 1)) % m;
+      q.footsteps[0] = {a, 1.0 - t}, q.footsteps[1] = {b, t};
+      if (kind == 5) std::swap(q.footsteps[0], q.footsteps[1]);
+    }
+  }
+  return p;
+}
+
+// Every figure with footstep variables equals the references: the sample rows in the matrix
+// form with the shifted references and rectangles, the footstep rows as the O(N m) loop of
+// eq. (7.3), on 1..kMaxFootstepVariables footsteps. For each footstep in turn, its shift,
+// its nu and the bound multipliers of the samples it governs are made large, so that its
+// rows (the sum over its samples, its scale, its bounds) set the figures.
+TEST(Kkt, FootstepRowsMatchTheReference) {
+  // How often the footstep rows set each figure (else a wrong footstep row could hide).
+  int stationarity = 0, stationarity_relative = 0, bound_violation = 0, complementarity = 0;
+  for (unsigned seed = 1; seed <= 48; ++seed) {
+    const int m = 1 + static_cast<int>(seed - 1) % kMaxFootstepVariables;
+    const Problem p = random_footstep_problem(seed, m);
+    ASSERT_TRUE(check_problem(p).ok) << check_problem(p).message;
+    Solution base = random_solution(p, seed);
+    base.footstep_shift = 0.1 * Eigen::Matrix2Xd::Random(2, m);
+    base.footstep_multiplier = 10.0 * Eigen::Matrix2Xd::Random(2, m);
+    for (int i = 0; i < m; i += 2) base.footstep_multiplier.col(i).setZero();
+    for (int i = -1; i < m; ++i) {
+      Solution s = base;
+      if (i >= 0) {
+        s.footstep_shift.col(i) *= 50.0;  // beyond its bounds, mostly
+        s.footstep_multiplier.col(i) *= 1e4;
+        for (int k = 1; k <= p.size(); ++k)
+          for (const FootstepShare& f : p.preview[k - 1].footsteps)
+            if (f.index == i) s.bound_multiplier.col(k - 1) = 1e3 * Vector2::Random();
+      }
+      for (int j = 0; j < m; ++j) {  // no claim on an infinite bound (its gap is infinite)
+        double& nu = s.footstep_multiplier(1, j);
+        const bool no_min = p.footsteps[j].shift_min.y() == -INFINITY;
+        const bool no_max = p.footsteps[j].shift_max.y() == INFINITY;
+        if (no_min) nu = -std::abs(nu);
+        if (no_max) nu = no_min ? 0.0 : std::abs(nu);
+      }
+      KktResiduals without = reference_residuals(p, s), expected = without;
+      add_reference_footstep_rows(p, s, expected);
+      stationarity += expected.stationarity > without.stationarity;
+      stationarity_relative += expected.stationarity_relative > without.stationarity_relative;
+      bound_violation += expected.bound_violation > without.bound_violation;
+      complementarity += expected.complementarity_relative > without.complementarity_relative;
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", m = " + std::to_string(m) +
+                   ", footstep " + std::to_string(i) + " made large");
+      expect_same(compute_kkt_residuals(p, s), expected);
+    }
+  }
+  // Of 456 cases (48 problems, each with every footstep made large in turn, and none):
+  EXPECT_GT(stationarity, 400);
+  EXPECT_GT(stationarity_relative, 300);
+  EXPECT_GT(bound_violation, 120);
+  EXPECT_GT(complementarity, 80);
+}
+
+// The objective with footstep variables, eq. (2.1) with the moved references and the
+// penalties (mu_i/2)|s_i|^2 of eq. (7.1).
+TEST(Kkt, ObjectiveWithFootstepsMatchesItsDefinition) {
+  for (unsigned seed = 1; seed <= 32; ++seed) {
+    const int m = 1 + static_cast<int>(seed - 1) % kMaxFootstepVariables;
+    const Problem p = random_footstep_problem(200 + seed, m);
+    Solution s = simulate(p, Eigen::Matrix2Xd::Random(2, p.size()));
+    s.footstep_shift = Eigen::Matrix2Xd::Random(2, m);
+    s.footstep_multiplier.setZero(2, m);
+    const Weights& w = p.weights;
+    double f = 0.0;
+    for (int k = 1; k <= p.size(); ++k) {
+      const Vector2 e = s.zmp(k) - p.preview[k - 1].zmp_ref - p.support_shift(k, s.footstep_shift);
+      f += w.jerk / 2 * s.jerk.col(k - 1).squaredNorm() + w.zmp / 2 * e.squaredNorm();
+      f += w.velocity / 2 * s.velocity(k).squaredNorm() +
+           w.acceleration / 2 * s.acceleration(k).squaredNorm();
+    }
+    for (int i = 0; i < m; ++i)
+      f += p.footsteps[i].weight / 2 * s.footstep_shift.col(i).squaredNorm();
+    EXPECT_NEAR(objective(p, s), f, 1e-12 * f) << "seed " << seed << ", m = " << m;
+  }
+}
+
 // A NaN or an infinity anywhere in a solution gives infinite residuals, never small ones.
 TEST(Kkt, NonFiniteSolutionsGiveInfiniteResiduals) {
   const Problem p = test::random_problem(9, {});

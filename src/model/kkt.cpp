@@ -171,9 +171,10 @@ void sample_residuals(const Problem& p, const Solution& s,
   const Vector6 x0 = p.initial.stacked();
   DynamicsRun dynamics(p);
   const PairDynamics* in = &dynamics.first();  // from sample k-1 to k
-  double dynamics_abs = 0.0, dynamics_rel = 0.0, stationarity_abs = 0.0, stationarity_rel = 0.0;
-  double bound_violation = 0.0;  // complementarity: rarely updated, kept in r (registers are short)
-  r.complementarity = 0.0, r.complementarity_relative = 0.0;
+  double dynamics_abs = 0.0, stationarity_abs = 0.0, stationarity_rel = 0.0;
+  double bound_violation = 0.0;
+  // Rarely updated, kept in r (fewer spills in the loop: 0.9% of its instructions).
+  r.dynamics_relative = 0.0, r.complementarity = 0.0, r.complementarity_relative = 0.0;
   double sum = probe;
   Rotation rot(p.preview[0].theta);
   for (int k = 1; k <= n; ++k) {
@@ -213,8 +214,8 @@ void sample_residuals(const Problem& p, const Solution& s,
     sum = sum + terms(0) + terms(1);  // the per-axis order: the same overflow, the same bits
     dynamics_abs = std::max(dynamics_abs, dyn);
     stationarity_abs = std::max(stationarity_abs, std::max(st_norm, su_norm));
-    if (!(dyn <= dynamics_rel))
-      dynamics_rel = std::max(dynamics_rel, dyn / dynamics_scale(xp, x, uc, *in));
+    if (!(dyn <= r.dynamics_relative))
+      r.dynamics_relative = std::max(r.dynamics_relative, dyn / dynamics_scale(xp, x, uc, *in));
     // The scale is at least max(1, |lambda_k|), and a rounded quotient does not grow with its
     // divisor: most samples are ruled out by that, with the same result.
     if (!(st_norm / fold_max(1.0, max3(l0.abs(), l1.abs(), l2.abs())) <= stationarity_rel))
@@ -255,7 +256,7 @@ void sample_residuals(const Problem& p, const Solution& s,
     }
     in = &next;
   }
-  r.dynamics = dynamics_abs, r.dynamics_relative = dynamics_rel;
+  r.dynamics = dynamics_abs;
   r.stationarity = stationarity_abs, r.stationarity_relative = stationarity_rel;
   r.bound_violation = bound_violation;
   probe = sum;

@@ -23,6 +23,25 @@ constexpr int kMaxShiftComponents = 2 * kMaxActiveSetFootsteps;
 using ReducedMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
                                     kMaxShiftComponents, kMaxShiftComponents>;
 using ReducedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxShiftComponents, 1>;
+
+// Both axes at once in the EQP passes: lane 0 the x axis, lane 1 the y axis. Each lane
+// computes the per-axis expression term for term (no reassociation), so the results are
+// bit for bit those of scalar code (as in src/model/kkt.cpp and schur.cpp).
+using Pair = Eigen::Array2d;
+// Entries r and r + 3 of a stacked 6-vector (cbar_k, lambda_k, rhs_k): one row, both axes.
+inline Pair rows(const double* v, int r) { return Pair(v[r], v[r + 3]); }
+inline void store_rows(double* v, int r, const Pair& p) { v[r] = p(0), v[r + 3] = p(1); }
+inline Pair pair(const double* v) { return Pair(v[0], v[1]); }
+inline void store_pair(double* v, const Pair& p) { v[0] = p(0), v[1] = p(1); }
+inline double max_of(const Pair& v) { return std::max(v(0), v(1)); }
+// R(theta) v and R(theta)^T v of a pair, with v' = (v_y, v_x):
+// R v = c v + (-s, s) v', R^T v = c v + (s, -s) v' (each lane the scalar expression).
+inline Pair rotate(double cs, double sn, const Pair& v) {
+  return cs * v + Pair(-sn, sn) * v.reverse();
+}
+inline Pair rotate_back(double cs, double sn, const Pair& v) {
+  return cs * v + Pair(sn, -sn) * v.reverse();
+}
 }  // namespace
 
 void ActiveSetSettings::validate() const {
@@ -305,15 +324,12 @@ void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
 // with footstep variables both move by the offsets G_k s (eq. 7.1). Only the rotated ZMP
 // entries are nonzero.
 void ActiveSetSolver::Workspace::fill_y(const Eigen::Matrix2Xd* offsets) {
-  for (int k = 1; k <= n; ++k) {
-    for (int a = 0; a < 2; ++a) {
-      const BoundState b = working.at(k, a);
-      y_zmp(a, k - 1) = (b == BoundState::lower   ? lower(a, k - 1)
-                         : b == BoundState::upper ? upper(a, k - 1)
-                                                  : ref(a, k - 1)) +
-                        (offsets ? (*offsets)(a, k - 1) : 0.0);
-    }
-  }
+  // By the BoundState of each component: free (0) the reference, lower (1), upper (2).
+  const double* source[3] = {ref.data(), lower.data(), upper.data()};
+  const BoundState* state = working.state.data();
+  double* y = y_zmp.data();
+  for (int e = 0; e < 2 * n; ++e)  // entry e: sample e / 2 + 1, axis e % 2
+    y[e] = source[static_cast<int>(state[e])][e] + (offsets ? offsets->data()[e] : 0.0);
 }
 
 // The derivative of y in shift component c: G_k column c on both ZMP components, fixed or
@@ -355,32 +371,24 @@ double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eige
 void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& c,
                                               Eigen::Matrix2Xd& uu) {
   uu.leftCols(n).setZero();
-  double prev[2];
-  if (homogeneous) {
-    prev[0] = prev[1] = 0.0;
-  } else {
-    const SampleDynamics& d = schur.stage(0).dynamics;
-    for (int a = 0; a < 2; ++a) {
-      const double* xa = x0.data() + 3 * a;
-      prev[a] = xa[0] + d.T * xa[1] + d.a13 * xa[2];
-    }
-  }
+  Pair prev = Pair::Zero();  // z_{k-1}; for k = 1 the ZMP row of A_0 x0
+  const SampleDynamics& d0 = schur.stage(0).dynamics;
+  const double* x = x0.data();
+  if (!homogeneous) prev = rows(x, 0) + d0.T * rows(x, 1) + d0.a13 * rows(x, 2);
   for (int k = 1; k <= n; ++k) {
-    const double yx = y_zmp(0, k - 1), yy = y_zmp(1, k - 1);
-    const double cs = rot(0, k - 1), sn = rot(1, k - 1);
-    const double zx = cs * yx - sn * yy, zy = sn * yx + cs * yy;
+    const Pair y = pair(y_zmp.col(k - 1).data());
+    const Pair z = rotate(rot(0, k - 1), rot(1, k - 1), y);
     double* ck = c.col(k - 1).data();
-    ck[0] = yx, ck[1] = 0.0, ck[2] = 0.0, ck[3] = yy, ck[4] = 0.0, ck[5] = 0.0;
+    ck[0] = y(0), ck[1] = 0.0, ck[2] = 0.0, ck[3] = y(1), ck[4] = 0.0, ck[5] = 0.0;
     double* r = rhs.col(k - 1).data();
-    r[0] = prev[0] - zx, r[1] = 0.0, r[2] = 0.0, r[3] = prev[1] - zy, r[4] = 0.0, r[5] = 0.0;
-    prev[0] = zx, prev[1] = zy;
+    const Pair r0 = prev - z;
+    r[0] = r0(0), r[1] = 0.0, r[2] = 0.0, r[3] = r0(1), r[4] = 0.0, r[5] = 0.0;
+    prev = z;
   }
   if (!homogeneous) {  // A_0 x0 - x_1 in the velocities and accelerations
-    const SampleDynamics& d = schur.stage(0).dynamics;
-    for (int o = 0; o < 6; o += 3) {
-      const double* xa = x0.data() + o;
-      rhs(o + 1, 0) = xa[1] + d.T * xa[2], rhs(o + 2, 0) = xa[2];
-    }
+    double* r = rhs.col(0).data();
+    store_rows(r, 1, rows(x, 1) + d0.T * rows(x, 2));
+    store_rows(r, 2, rows(x, 2));
   }
 }
 
@@ -455,42 +463,37 @@ bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
 // k, as compute_kkt_residuals measures it, and infinity when an entry is not finite.
 double ActiveSetSolver::Workspace::dynamics_defect(bool homogeneous, const Matrix6X& c,
                                                    const Eigen::Matrix2Xd& uu) {
-  // Scalar code: this runs two or more times per EQP and dominated the hot start's count.
-  double px[6];
-  for (int i = 0; i < 6; ++i) px[i] = homogeneous ? 0.0 : x0(i);
+  // Both axes in the lanes of a Pair: this runs two or more times per EQP.
+  Pair p0 = Pair::Zero(), p1 = Pair::Zero(), p2 = Pair::Zero();  // x_{k-1}
+  if (!homogeneous) p0 = rows(x0.data(), 0), p1 = rows(x0.data(), 1), p2 = rows(x0.data(), 2);
   double largest = 0.0, probe = 0.0;  // std::max drops NaN: probe sums every entry
   for (int k = 1; k <= n; ++k) {
     const double* ck = c.col(k - 1).data();
-    const double cs = rot(0, k - 1), sn = rot(1, k - 1);
-    double xk[6] = {cs * ck[0] - sn * ck[3], ck[1], ck[2], sn * ck[0] + cs * ck[3], ck[4], ck[5]};
+    const Pair x0k = rotate(rot(0, k - 1), rot(1, k - 1), rows(ck, 0));  // z_k = R_k zbar_k
+    const Pair x1k = rows(ck, 1), x2k = rows(ck, 2);
     const SampleDynamics& d = schur.stage(k - 1).dynamics;
-    const double abs_a13 = std::abs(d.a13), abs_b1 = std::abs(d.b1);
+    const Pair ua = pair(uu.col(k - 1).data());
+    const Pair r0 = p0 + d.T * p1 + d.a13 * p2 + d.b1 * ua - x0k;
+    const Pair r1 = p1 + d.T * p2 + d.b2 * ua - x1k;
+    const Pair r2 = p2 + d.T * ua - x2k;
     double* r = rhs.col(k - 1).data();
-    double worst = 0.0;
-    for (int o = 0; o < 6; o += 3) {
-      const double ua = uu(o / 3, k - 1);
-      const double p0 = px[o], p1 = px[o + 1], p2 = px[o + 2];
-      r[o] = p0 + d.T * p1 + d.a13 * p2 + d.b1 * ua - xk[o];
-      r[o + 1] = p1 + d.T * p2 + d.b2 * ua - xk[o + 1];
-      r[o + 2] = p2 + d.T * ua - xk[o + 2];
-      worst = std::max(worst, std::max(std::abs(r[o]), std::max(std::abs(r[o + 1]),
-                                                                std::abs(r[o + 2]))));
-      probe += (r[o] + r[o + 1]) + r[o + 2];
-    }
+    store_rows(r, 0, r0), store_rows(r, 1, r1), store_rows(r, 2, r2);
+    // The maxima (here and in the scale) in an order of their own: the order matters only
+    // when an entry is NaN or infinite, and then the probe is too (its terms enter rhs).
+    const double worst = max_of(r0.abs().max(r1.abs()).max(r2.abs()));
+    const Pair sum = (r0 + r1) + r2;
+    probe += sum(0);
+    probe += sum(1);
     // The scale (>= 1) can only lower the ratio: skip it unless the sample could set it.
     if (worst > largest) {
-      double scale = 1.0;
-      for (int o = 0; o < 6; o += 3) {
-        // |A| |x| + |B| |u| row by row, and |x_k|: the magnitude of the terms.
-        const double au = std::abs(uu(o / 3, k - 1));
-        const double m0 = std::abs(px[o]), m1 = std::abs(px[o + 1]), m2 = std::abs(px[o + 2]);
-        scale = std::max({scale, m0 + d.T * m1 + abs_a13 * m2 + abs_b1 * au,
-                          m1 + d.T * m2 + d.b2 * au, m2 + d.T * au, std::abs(xk[o]),
-                          std::abs(xk[o + 1]), std::abs(xk[o + 2])});
-      }
-      largest = std::max(largest, worst / scale);
+      // |A| |x| + |B| |u| row by row, and |x_k|: the magnitude of the terms.
+      const Pair au = ua.abs(), m0 = p0.abs(), m1 = p1.abs(), m2 = p2.abs();
+      const Pair e0 = m0 + d.T * m1 + std::abs(d.a13) * m2 + std::abs(d.b1) * au;
+      const Pair e1 = m1 + d.T * m2 + d.b2 * au, e2 = m2 + d.T * au;
+      const Pair scale = e0.max(e1).max(e2).max(x0k.abs()).max(x1k.abs()).max(x2k.abs());
+      largest = std::max(largest, worst / std::max(1.0, max_of(scale)));
     }
-    for (int i = 0; i < 6; ++i) px[i] = xk[i];
+    p0 = x0k, p1 = x1k, p2 = x2k;
   }
   // Every entry of c and uu enters rhs: a non-finite iterate is never a small defect.
   return std::isfinite(probe) ? largest : INFINITY;
@@ -502,24 +505,26 @@ void ActiveSetSolver::Workspace::apply_correction(Matrix6X& c, Eigen::Matrix2Xd&
   const double inv_jerk = 1.0 / w_jerk;
   for (int k = 1; k <= n; ++k) {  // lagrangian_gradient and transposed_input, inlined
     const double* l = rhs.col(k - 1).data();
-    double g[6] = {-l[0], -l[1], -l[2], -l[3], -l[4], -l[5]};
+    const Pair l0 = rows(l, 0), l1 = rows(l, 1), l2 = rows(l, 2);
+    Pair g0 = -l0, g1 = -l1, g2 = -l2;
     if (k < n) {
       const SampleDynamics& a = schur.stage(k).dynamics;
       const double* ln = rhs.col(k).data();
-      for (int o = 0; o < 6; o += 3) {
-        g[o] += ln[o];
-        g[o + 1] += a.T * ln[o] + ln[o + 1];
-        g[o + 2] += a.a13 * ln[o] + a.T * ln[o + 1] + ln[o + 2];
-      }
+      const Pair n0 = rows(ln, 0), n1 = rows(ln, 1), n2 = rows(ln, 2);
+      g0 += n0;
+      g1 += a.T * n0 + n1;
+      g2 += a.a13 * n0 + a.T * n1 + n2;
     }
-    const double cs = rot(0, k - 1), sn = rot(1, k - 1), gx = g[0], gy = g[3];
-    g[0] = cs * gx + sn * gy, g[3] = -sn * gx + cs * gy;
+    g0 = rotate_back(rot(0, k - 1), rot(1, k - 1), g0);
     const SchurStage& st = schur.stage(k - 1);
+    const double* dd = st.d_state.data();
     double* ck = c.col(k - 1).data();
-    for (int i = 0; i < 6; ++i) ck[i] -= st.d_state(i) * g[i];
+    store_rows(ck, 0, rows(ck, 0) - rows(dd, 0) * g0);
+    store_rows(ck, 1, rows(ck, 1) - rows(dd, 1) * g1);
+    store_rows(ck, 2, rows(ck, 2) - rows(dd, 2) * g2);
     const SampleDynamics& d = st.dynamics;
-    uu(0, k - 1) -= inv_jerk * (d.b1 * l[0] + d.b2 * l[1] + d.T * l[2]);
-    uu(1, k - 1) -= inv_jerk * (d.b1 * l[3] + d.b2 * l[4] + d.T * l[5]);
+    double* uk = uu.col(k - 1).data();
+    store_pair(uk, pair(uk) - inv_jerk * (d.b1 * l0 + d.b2 * l1 + d.T * l2));
   }
 }
 
@@ -563,11 +568,10 @@ double ActiveSetSolver::Workspace::shift_multiplier(int c, double* scale) const 
 bool ActiveSetSolver::Workspace::eqp_feasible() const {
   bool inside = true;
   for (int k = 1; k <= n; ++k) {
-    for (int a = 0; a < 2; ++a) {
-      const double v = cbar_next(component(a), k - 1);
-      inside &= working.at(k, a) != BoundState::free ||
-                (v >= lower(a, k - 1) && v <= upper(a, k - 1));
-    }
+    const Pair v = rows(cbar_next.col(k - 1).data(), 0);  // zbar_k
+    const Pair lo = pair(lower.col(k - 1).data()), hi = pair(upper.col(k - 1).data());
+    for (int a = 0; a < 2; ++a)
+      inside &= working.at(k, a) != BoundState::free || (v(a) >= lo(a) && v(a) <= hi(a));
   }
   return inside;
 }

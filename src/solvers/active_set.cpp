@@ -324,7 +324,11 @@ void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
 // with footstep variables both move by the offsets G_k s (eq. 7.1). Only the rotated ZMP
 // entries are nonzero.
 void ActiveSetSolver::Workspace::fill_y(const Eigen::Matrix2Xd* offsets) {
-  // By the BoundState of each component: free (0) the reference, lower (1), upper (2).
+  // By the BoundState of each component: free (0) the reference, lower (1), upper (2);
+  // working.state and the 2 x N matrices share the index 2 (k - 1) + axis.
+  static_assert(static_cast<int>(BoundState::free) == 0 &&
+                static_cast<int>(BoundState::lower) == 1 &&
+                static_cast<int>(BoundState::upper) == 2);
   const double* source[3] = {ref.data(), lower.data(), upper.data()};
   const BoundState* state = working.state.data();
   double* y = y_zmp.data();
@@ -708,7 +712,8 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
             {1.0, w_zmp * std::abs(cbar(component(a), k - 1) - ref(a, k - 1) - o), lambda_scale});
         // Lower bound: mu >= 0 required; upper: mu <= 0.
         const double wrong = (b == BoundState::lower ? -mu : mu) / scale;
-        if (wrong > settings.multiplier_tolerance && wrong > worst) worst = wrong, drop_k = k, drop_a = a;
+        if (wrong > settings.multiplier_tolerance && wrong > worst)
+          worst = wrong, drop_k = k, drop_a = a;
       }
     }
     for (int c = 0; c < 2 * m; ++c) {

@@ -3,6 +3,7 @@
 // same sequences and adapters as the bench runner (zmpc/bench), for regression tracking.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <map>
 
 #include "zmpc/bench/sequence.hpp"
@@ -28,18 +29,19 @@ void run(benchmark::State& state, const char* name) {
   std::unique_ptr<BenchSolver> solver = find_solver(name).make(seq.setup.samples);
   std::size_t i = 0;
   double iterations = 0.0, qps = 0.0;
+  // Manual time around solve() alone: PauseTiming/ResumeTiming cost more than a hot QP's
+  // fraction of a microsecond to be ignored.
   for (auto _ : state) {
     const QpCase& qp = seq.qps[i];
-    state.PauseTiming();
     solver->prepare(qp);
-    state.ResumeTiming();
+    const auto start = std::chrono::steady_clock::now();
     const SolveStatus s = solver->solve(qp.problem);
-    state.PauseTiming();
+    const auto stop = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(stop - start).count());
     if (s != SolveStatus::solved) state.SkipWithError(solver->info().message);
     solver->finish(qp);
     iterations += solver->info().iterations, qps += 1.0;
     if (++i == seq.qps.size()) i = 0, solver->reset();
-    state.ResumeTiming();
   }
   state.counters["iterations_per_qp"] = iterations / qps;
   state.counters["us_per_sample"] = benchmark::Counter(
@@ -65,11 +67,11 @@ void BM_DenseForm(benchmark::State& state) {
 }
 
 #define ZMPC_SIZES ->Arg(10)->Arg(25)->Arg(75)->Arg(150)->Arg(300)->Arg(750)
-BENCHMARK(BM_AsCold) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_AsHot) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_AsPaper) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Ip) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Dense)->Arg(10)->Arg(25)->Arg(75)->Arg(150)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AsCold) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AsHot) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AsPaper) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Ip) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Dense)->UseManualTime()->Arg(10)->Arg(25)->Arg(75)->Arg(150)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DenseForm) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
 
 }  // namespace

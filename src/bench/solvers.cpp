@@ -37,7 +37,8 @@ class Dense : public Cold<DenseSolver> {
 
 /// The exact active set hot-started as walking::WalkSimulation does (docs/walking.md,
 /// Sec. 6.2): the previous QP's active set and solution, each new sample taking the old one
-/// nearest in time (walking::match_samples).
+/// nearest in time (walking::match_samples), the end of the window the old end
+/// (walking::keep_terminal, eq. W6.3).
 class HotActiveSet : public BenchSolver {
  public:
   HotActiveSet(int max_samples, const ActiveSetSettings& settings)
@@ -48,6 +49,7 @@ class HotActiveSet : public BenchSolver {
     if (!use_guess_) return;
     const int n = qp.problem.size();
     walking::match_samples(previous_times_, qp.times, from_);
+    walking::keep_terminal(from_, static_cast<int>(previous_times_.size()));
     guess_ = solver_.active_set();
     guess_.remap(from_);
     const Solution& old = solver_.solution();

@@ -217,4 +217,13 @@ void match_samples(const std::vector<Tick>& old_times, const std::vector<Tick>& 
   }
 }
 
+void keep_terminal(std::vector<int>& from, int old_samples) {
+  const int n = static_cast<int>(from.size());
+  if (n == 0 || old_samples < 2) return;
+  const int last = old_samples - 1;
+  for (int k = 0; k + 1 < n; ++k)
+    if (from[static_cast<std::size_t>(k)] == last) from[static_cast<std::size_t>(k)] = last - 1;
+  from[static_cast<std::size_t>(n - 1)] = last;
+}
+
 }  // namespace zmpc::walking

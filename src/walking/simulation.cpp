@@ -225,9 +225,11 @@ void WalkSimulation::step(TickRecord& tick, SolveRecord& solve) {
   solve.footstep_variables = m;
   SolveStatus status;
   if (have_previous_ && scenario_.solver.hot_start) {
-    // Each new sample takes the old one nearest in time (docs/walking.md 6.2, eq. W6.2).
+    // Each new sample takes the old one nearest in time (docs/walking.md 6.2, eq. W6.2),
+    // the end of the window the old end (W6.3).
     match_samples(previous_times_, builder_.times(), from_);
     solve.shift = from_[0] < 0 ? n : from_[0];
+    keep_terminal(from_, static_cast<int>(previous_times_.size()));  // eq. W6.3
     guess_ = solver_.active_set();
     guess_.remap(from_);
     const Solution& old = solver_.solution();

@@ -10,7 +10,9 @@
 
 #include <Eigen/Geometry>
 
+#include "zmpc/bench/sequence.hpp"
 #include "zmpc/model/problem.hpp"
+#include "zmpc/solvers/active_set.hpp"
 #include "zmpc/walking/preview.hpp"
 
 namespace zmpc::walking {
@@ -390,6 +392,58 @@ TEST(MatchSamples, NearestOldSampleOfEachNewOne) {
   EXPECT_EQ(from[0], 2);   // 10 ms samples near now: two of them elapsed in 20 ms
   EXPECT_EQ(from[60], 61);  // 25 ms samples further on: one
   EXPECT_EQ(from[74], -1);  // past the old window
+}
+
+// keep_terminal (eq. W6.3): the new last sample takes the old last one, a sample mapped to
+// the old last one takes the one before it, everything else is match_samples' map.
+TEST(KeepTerminal, LastTakesLastAndTheOldLastMovesBack) {
+  std::vector<int> from = {1, 2, 3, 4, -1};  // a shift by one of a 5-sample window
+  keep_terminal(from, 5);
+  EXPECT_EQ(from, (std::vector<int>{1, 2, 3, 3, 4}));
+  from = {2, 3, 4, -1, -1};  // by two: the sample between stays free
+  keep_terminal(from, 5);
+  EXPECT_EQ(from, (std::vector<int>{2, 3, 3, -1, 4}));
+  from = {0, 1, 2, 3, 4};  // the same window: unchanged
+  keep_terminal(from, 5);
+  EXPECT_EQ(from, (std::vector<int>{0, 1, 2, 3, 4}));
+  from = {-1, -1};  // an old window of one sample: unchanged
+  keep_terminal(from, 1);
+  EXPECT_EQ(from, (std::vector<int>{-1, -1}));
+  from = {0, 0, 1, 2, 2};  // a finer new grid: two samples near the old last one
+  keep_terminal(from, 3);
+  EXPECT_EQ(from, (std::vector<int>{0, 0, 1, 1, 2}));
+  from.clear();
+  keep_terminal(from, 4);
+  EXPECT_TRUE(from.empty());
+}
+
+// On the paper's walk the end of the preview binds alike in successive windows: with the
+// terminal rule the hot start needs fewer EQPs, and reaches the same optima (exact mode).
+TEST(KeepTerminal, HotStartOfThePaperWalkNeedsFewerIterations) {
+  bench::WalkSetup setup = bench::paper_walk(4);
+  const bench::WalkSequence seq = bench::make_walk_sequence(setup);
+  int iterations[2] = {0, 0};
+  for (int terminal = 0; terminal < 2; ++terminal) {
+    ActiveSetSolver hot(setup.samples), cold(setup.samples);
+    std::vector<Tick> previous;
+    std::vector<int> from;
+    for (const bench::QpCase& qp : seq.qps) {
+      ASSERT_EQ(cold.solve(qp.problem), SolveStatus::solved);
+      ActiveSet guess;
+      if (!previous.empty()) {
+        match_samples(previous, qp.times, from);
+        if (terminal) keep_terminal(from, static_cast<int>(previous.size()));
+        guess = hot.active_set();
+        guess.remap(from);
+      }
+      ASSERT_EQ(hot.solve(qp.problem, guess), SolveStatus::solved);
+      EXPECT_NEAR(hot.info().objective, cold.info().objective,
+                  1e-9 * std::max(1.0, std::abs(cold.info().objective)));
+      if (!previous.empty()) iterations[terminal] += hot.info().iterations;
+      previous = qp.times;
+    }
+  }
+  EXPECT_LT(iterations[1], iterations[0]);
 }
 
 }  // namespace

@@ -134,4 +134,11 @@ int best_shift(const std::vector<Tick>& old_times, const std::vector<Tick>& new_
 void match_samples(const std::vector<Tick>& old_times, const std::vector<Tick>& new_times,
                    std::vector<int>& from);
 
+/// Adjusts a map of match_samples for the hot start of the active set (docs/walking.md,
+/// eq. W6.3): the end of the preview binds alike from one window to the next, so the new
+/// last sample takes the old last one's state, and a sample that would take the old last
+/// one (no longer last) takes the one before it. Unchanged when the windows coincide or the
+/// old one has fewer than 2 samples.
+void keep_terminal(std::vector<int>& from, int old_samples);
+
 }  // namespace zmpc::walking

@@ -71,7 +71,8 @@ BENCHMARK(BM_AsCold) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AsHot) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AsPaper) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Ip) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Dense)->UseManualTime()->Arg(10)->Arg(25)->Arg(75)->Arg(150)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Dense)
+    ->UseManualTime()->Arg(10)->Arg(25)->Arg(75)->Arg(150)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DenseForm) ZMPC_SIZES->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -215,6 +215,9 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
       .def_property(
           "accuracy_tolerance", field_get(&ActiveSetSettings::accuracy_tolerance),
           field_set(&ActiveSetSettings::accuracy_tolerance, "ActiveSetSettings.accuracy_tolerance"))
+      .def_property("guess_violation_peaks", field_get(&ActiveSetSettings::guess_violation_peaks),
+                    field_set(&ActiveSetSettings::guess_violation_peaks,
+                              "ActiveSetSettings.guess_violation_peaks"))
       .def_property("check_kkt", field_get(&ActiveSetSettings::check_kkt),
                     field_set(&ActiveSetSettings::check_kkt, "ActiveSetSettings.check_kkt"))
       .def_property("kkt_tolerance", field_get(&ActiveSetSettings::kkt_tolerance),
@@ -227,8 +230,8 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"mode", "max_iterations", "multiplier_tolerance",
                                   "step_tolerance", "refinement_steps", "refinement_tolerance",
-                                  "accuracy_tolerance", "check_kkt", "kkt_tolerance",
-                                  "regularization"});
+                                  "accuracy_tolerance", "guess_violation_peaks", "check_kkt",
+                                  "kkt_tolerance", "regularization"});
       });
 
   using AsSolver = Locked<ActiveSetSolver>;

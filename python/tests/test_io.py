@@ -28,7 +28,7 @@ IP_OPTIONS = [{"solver": "ip"}, {"solver": "ip", "mode": "barrier"},
 
 @pytest.mark.parametrize("name", ["straight_walk.json", "turning_walk.json"])
 @pytest.mark.parametrize("options", [{}, {"solver": "dense"}, {"mode": "approximate"},
-                                     {"mode": "exact", "max_iterations": 5}] +
+                                     {"mode": "exact", "max_iterations": 2}] +
                          (IP_OPTIONS if zmpc.HAVE_INTERIOR_POINT else []))
 def test_solve_gives_the_dict_the_cli_prints(cli, name, options):
     path = PROBLEMS / name

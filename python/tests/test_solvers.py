@@ -91,7 +91,7 @@ def test_hot_start_gives_the_cold_optimum_with_fewer_iterations():
     hot, cold = zmpc.ActiveSetSolver(n), zmpc.ActiveSetSolver(n)
     p = straight_walk(n, 8, 0.1, 0.1, 0.1, 0)
     assert hot.solve(p) == zmpc.SolveStatus.solved
-    hot_iterations = cold_iterations = 0
+    hot_iterations = cold_iterations = one_iteration = 0
     for t in range(1, steps + 1):
         nxt = straight_walk(n, 8, 0.1, 0.1, 0.1, t)
         prev = hot.solution
@@ -108,7 +108,27 @@ def test_hot_start_gives_the_cold_optimum_with_fewer_iterations():
         check_solution(nxt, hot.solution)
         hot_iterations += hot.info.iterations
         cold_iterations += cold.info.iterations
-    assert hot_iterations < cold_iterations / 2
+        one_iteration += hot.info.iterations == 1
+    # As in the C++ test: a cold start needs two EQPs (bounds are active in every window),
+    # the shifted set is right except near the step boundaries (8 samples per step).
+    assert hot_iterations < cold_iterations
+    assert one_iteration > steps // 2
+
+
+def test_violation_peaks_keep_the_optimum_in_fewer_iterations():
+    # docs/formulation.md eq. 6.3, from Python: the setting reaches the solver.
+    plain = zmpc.ActiveSetSettings(guess_violation_peaks=False)
+    with_peaks = without = 0
+    for seed in range(10):
+        p = random_problem(2000 + seed, samples=75, outside=0.3)
+        a, b = zmpc.ActiveSetSolver(75), zmpc.ActiveSetSolver(75, plain)
+        assert a.solve(p) == zmpc.SolveStatus.solved, a.info.message
+        assert b.solve(p) == zmpc.SolveStatus.solved, b.info.message
+        check_solution(p, a.solution)
+        assert abs(a.info.objective - b.info.objective) <= 1e-9 * abs(b.info.objective)
+        with_peaks += a.info.iterations
+        without += b.info.iterations
+    assert with_peaks < without
 
 
 def test_wrong_hot_start_is_corrected_by_removals():
@@ -222,8 +242,9 @@ def test_statuses_and_settings_carry_the_cpp_names():
     s = zmpc.ActiveSetSettings()
     for name in ["mode", "max_iterations", "multiplier_tolerance", "step_tolerance",
                  "refinement_steps", "refinement_tolerance", "accuracy_tolerance",
-                 "check_kkt", "kkt_tolerance", "regularization"]:
+                 "guess_violation_peaks", "check_kkt", "kkt_tolerance", "regularization"]:
         assert hasattr(s, name), name
+    assert s.guess_violation_peaks is True
     assert s.mode == zmpc.ActiveSetSettings.Mode.exact and s.max_iterations == 1000
     d = zmpc.DenseSettings(refinement_steps=0)
     assert d.refinement_steps == 0 and d.max_iterations == 10000

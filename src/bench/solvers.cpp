@@ -94,6 +94,11 @@ ActiveSetSettings unchecked(ActiveSetSettings s) {
   return s;
 }
 
+ActiveSetSettings one_by_one(ActiveSetSettings s) {
+  s.guess_violation_peaks = false;
+  return s;
+}
+
 }  // namespace
 
 const std::vector<SolverSpec>& solver_table() {
@@ -101,6 +106,11 @@ const std::vector<SolverSpec>& solver_table() {
   static const std::vector<SolverSpec> table = {
       {"as-cold", "exact active set, cold start", Accuracy::exact, false,
        maker<Cold<ActiveSetSolver>>(ActiveSetSettings::exact())},
+      // The price of adding one bound per iteration (docs/formulation.md eq. 6.3).
+      {"as-cold-one-by-one",
+       "as-cold adding one bound per iteration from the start point (guess_violation_peaks off)",
+       Accuracy::exact, false,
+       maker<Cold<ActiveSetSolver>>(one_by_one(ActiveSetSettings::exact())), false},
       {"as-hot", "exact active set, hot start (previous QP's active set, shifted)",
        Accuracy::exact, false, maker<HotActiveSet>(ActiveSetSettings::exact())},
       // The price of the self-check (ActiveSetSettings::check_kkt), measured side by side.

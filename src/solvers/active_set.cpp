@@ -173,6 +173,7 @@ struct ActiveSetSolver::Workspace {
   SolveStatus run(const Solution* guess);
   bool started = false;  // whether cbar, u hold a feasible iterate (run)
   bool eqp_feasible() const;
+  int add_violation_peaks();
   void write_solution(const Problem& p);
 };
 
@@ -580,6 +581,38 @@ bool ActiveSetSolver::Workspace::eqp_feasible() const {
   return inside;
 }
 
+// The working-set guess of eq. (6.3): along each axis, every run of consecutive samples whose
+// free component the EQP solution (cbar_next) puts beyond the same bound contributes its
+// farthest sample, fixed on that bound. Returns the first sample changed (n + 1 if none).
+int ActiveSetSolver::Workspace::add_violation_peaks() {
+  int first = n + 1;
+  for (int a = 0; a < 2; ++a) {
+    const int c = component(a);
+    int peak = 0;  // the farthest sample of the current run, 0 outside a run
+    BoundState side = BoundState::free;
+    double farthest = 0.0;
+    for (int k = 1; k <= n + 1; ++k) {
+      BoundState s = BoundState::free;
+      double beyond = 0.0;
+      if (k <= n && working.at(k, a) == BoundState::free) {
+        const double v = cbar_next(c, k - 1);
+        if (v < lower(a, k - 1)) s = BoundState::lower, beyond = lower(a, k - 1) - v;
+        else if (v > upper(a, k - 1)) s = BoundState::upper, beyond = v - upper(a, k - 1);
+      }
+      if (peak > 0 && s != side) {  // the run ends at k - 1
+        working.at(peak, a) = side;
+        set_stage_weights(peak);
+        first = std::min(first, peak);
+        ++info.added;
+        peak = 0;
+      }
+      if (s == BoundState::free) continue;
+      if (peak == 0 || beyond > farthest) peak = k, side = s, farthest = beyond;
+    }
+  }
+  return first;
+}
+
 SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   const bool exact = settings.mode == ActiveSetSettings::Mode::exact;
   // With footsteps the EQP is taken around the start's shifts: start first. Without, the
@@ -612,12 +645,21 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
       return SolveStatus::numerical_failure;
     }
     if (m > 0) compute_offsets(shift_next, off_next);
-    // The first EQP: its solution is the first iterate if it is feasible, else the step
+    // Until an iterate exists: a feasible EQP solution is the first iterate, else the step
     // starts from the feasible start.
     bool feasible = false;
     if (!started) {
-      started = true;
       feasible = eqp_feasible();
+      // Eq. (6.3): while no iterate exists, an EQP solution beyond the bounds only names
+      // bounds to fix, its violation peaks; the EQP is solved again with them.
+      if (!feasible && exact && settings.guess_violation_peaks) {
+        const int first = add_violation_peaks();
+        if (first <= n) {
+          dirty = first - 1;
+          continue;
+        }
+      }
+      started = true;
       if (!feasible) feasible_start(guess);
     }
     // Ratio test (Algorithm 1, step 2): the largest step that keeps the free bounds. With

@@ -3,6 +3,7 @@
 // mode, hot start, limits and bad input.
 #include <cmath>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "dense_reference.hpp"
@@ -122,7 +123,7 @@ TEST(ActiveSet, HotStartGivesTheColdOptimumWithFewerIterations) {
   ActiveSetSolver hot(n), cold(n);
   Problem p = test::straight_walk(n, 8, 0.1, 0.1, 0.1, 0);
   ASSERT_EQ(hot.solve(p), SolveStatus::solved);
-  int hot_iterations = 0, cold_iterations = 0;
+  int hot_iterations = 0, cold_iterations = 0, one_iteration = 0;
   for (int t = 1; t <= steps; ++t) {
     Problem next = test::straight_walk(n, 8, 0.1, 0.1, 0.1, t);
     const Solution& prev = hot.solution();
@@ -140,8 +141,114 @@ TEST(ActiveSet, HotStartGivesTheColdOptimumWithFewerIterations) {
     EXPECT_LT(compute_kkt_residuals(next, hot.solution()).max_relative(), kKktTolerance);
     hot_iterations += hot.info().iterations;
     cold_iterations += cold.info().iterations;
+    one_iteration += hot.info().iterations == 1;
   }
-  EXPECT_LT(hot_iterations, cold_iterations / 2);
+  // Every window has active bounds, so a cold start needs at least two EQPs. The shifted
+  // set is the new optimum's unless a step boundary enters the window or its end moves
+  // past one: with 8 samples per step, in most control steps one EQP suffices.
+  EXPECT_LT(hot_iterations, cold_iterations);
+  EXPECT_GT(one_iteration, steps / 2);
+}
+
+// Eq. (6.3) against its definition: with one iteration allowed, the working set left is
+// the violation peaks of the unconstrained optimum (an independent dense solve), and the
+// point returned is the feasible start on them.
+TEST(ActiveSet, ViolationPeaksAreTheFarthestSampleOfEachRun) {
+  int guessed = 0;
+  for (std::uint64_t seed = 600; seed < 640; ++seed) {
+    test::RandomProblemOptions o;
+    o.samples = 5 + static_cast<int>(seed % 7) * 20;
+    o.outside = 0.4;
+    const Problem p = test::random_problem(seed, o);
+    ActiveSet none;
+    none.reset(p.size());
+    Problem unbounded = p;
+    for (PreviewSample& s : unbounded.preview)
+      s.zmp_min.setConstant(-INFINITY), s.zmp_max.setConstant(INFINITY);
+    const Solution free = test::solve_with_fixed_bounds(unbounded, none).solution;
+    ActiveSet expected;
+    expected.reset(p.size());
+    for (int a = 0; a < 2; ++a) {
+      int peak = 0;
+      double farthest = 0.0;
+      BoundState side = BoundState::free;
+      for (int k = 1; k <= p.size() + 1; ++k) {
+        BoundState b = BoundState::free;
+        double beyond = 0.0;
+        if (k <= p.size()) {
+          const PreviewSample& s = p.preview[static_cast<std::size_t>(k - 1)];
+          const Vector2 z = Eigen::Rotation2Dd(s.theta).inverse() * free.zmp(k);
+          if (z(a) < s.zmp_min(a)) b = BoundState::lower, beyond = s.zmp_min(a) - z(a);
+          if (z(a) > s.zmp_max(a)) b = BoundState::upper, beyond = z(a) - s.zmp_max(a);
+        }
+        if (peak > 0 && b != side) expected.at(peak, a) = side, peak = 0;
+        if (b != BoundState::free && (peak == 0 || beyond > farthest))
+          peak = k, side = b, farthest = beyond;
+      }
+    }
+    ActiveSetSettings one;
+    one.max_iterations = 1;
+    ActiveSetSolver solver(p.size(), one);
+    const SolveStatus status = solver.solve(p);
+    if (expected.count() == 0) {  // the unconstrained optimum is the answer
+      EXPECT_EQ(status, SolveStatus::solved) << seed;
+      continue;
+    }
+    ++guessed;
+    ASSERT_EQ(status, SolveStatus::iteration_limit) << seed;
+    EXPECT_EQ(solver.active_set().state, expected.state) << seed;
+    EXPECT_EQ(solver.info().added, expected.count()) << seed;
+    const KktResiduals r = compute_kkt_residuals(p, solver.solution());
+    EXPECT_LT(r.bound_violation, kKktTolerance) << seed;
+    EXPECT_LT(r.dynamics_relative, kKktTolerance) << seed;
+    for (int k = 1; k <= p.size(); ++k) {
+      const PreviewSample& s = p.preview[static_cast<std::size_t>(k - 1)];
+      const Vector2 z = Eigen::Rotation2Dd(s.theta).inverse() * solver.solution().zmp(k);
+      for (int a = 0; a < 2; ++a) {
+        const BoundState b = expected.at(k, a);
+        if (b == BoundState::free) continue;
+        EXPECT_NEAR(z(a), b == BoundState::lower ? s.zmp_min(a) : s.zmp_max(a), 1e-12) << seed;
+      }
+    }
+  }
+  EXPECT_GT(guessed, 20);  // the sweep must exercise the guess
+}
+
+// The guess changes the path, not the optimum: the same objective and KKT conditions as
+// one bound per iteration from the start point, and fewer iterations over the sweep.
+TEST(ActiveSet, ViolationPeaksKeepTheOptimumInFewerIterations) {
+  ActiveSetSettings plain;
+  plain.guess_violation_peaks = false;
+  long with_peaks = 0, without = 0;
+  std::uint64_t seed = 700;
+  for (const Case& c : cases()) {
+    for (int r = 0; r < 3; ++r, ++seed) {
+      const Problem p = test::random_problem(seed, c.options);
+      ActiveSetSolver guessed(c.samples), single(c.samples, plain);
+      ASSERT_EQ(guessed.solve(p), SolveStatus::solved) << seed << ": " << guessed.info().message;
+      ASSERT_EQ(single.solve(p), SolveStatus::solved) << seed << ": " << single.info().message;
+      const double f = single.info().objective;
+      EXPECT_NEAR(guessed.info().objective, f, 1e-9 * std::max(1.0, std::abs(f))) << seed;
+      EXPECT_LT(compute_kkt_residuals(p, guessed.solution()).max_relative(), kKktTolerance);
+      with_peaks += guessed.info().iterations;
+      without += single.info().iterations;
+    }
+  }
+  EXPECT_LT(with_peaks, without);
+}
+
+// The paper's Algorithm 1 is kept as published: it never guesses (a wrong guess could not
+// be removed).
+TEST(ActiveSet, ApproximateModeAddsOneBoundPerIteration) {
+  test::RandomProblemOptions o;
+  o.samples = 75;
+  o.outside = 0.3;
+  for (std::uint64_t seed = 760; seed < 770; ++seed) {
+    const Problem p = test::random_problem(seed, o);
+    ActiveSetSolver approx(o.samples, ActiveSetSettings::paper_approximate());
+    ASSERT_EQ(approx.solve(p), SolveStatus::solved);
+    EXPECT_EQ(approx.info().added, approx.info().iterations - 1) << seed;
+  }
 }
 
 TEST(ActiveSet, WrongHotStartIsCorrectedByRemovals) {

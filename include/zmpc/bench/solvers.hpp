@@ -53,8 +53,8 @@ struct SolverSpec {
   bool by_default = true;
 };
 
-/// Every solver, in table order: as-cold, as-hot, as-hot-unchecked (not by default), as-paper,
-/// ip, ip-paper (not by default), dense.
+/// Every solver, in table order: as-cold, as-cold-one-by-one (not by default), as-hot,
+/// as-hot-unchecked (not by default), as-paper, ip, ip-paper (not by default), dense.
 const std::vector<SolverSpec>& solver_table();
 /// The entry named `name`; throws std::invalid_argument listing the names if there is none.
 const SolverSpec& find_solver(const std::string& name);

@@ -737,9 +737,12 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
     }
     if (!exact) return SolveStatus::solved;  // the paper's variant stops here
 
-    // The multiplier check that the paper skipped: drop the most wrong-signed bound.
+    // The multiplier check that the paper skipped: drop the most wrong-signed bound; the
+    // first removal of a solve without footstep variables frees every wrong-signed one
+    // (docs/formulation.md Sec. 6, step 2.5: a wrong hot start is wrong in several places).
     double worst = 0.0;
     int drop_k = 0, drop_a = 0, drop_shift = -1;
+    const bool free_all = info.removed == 0 && m == 0;
     for (int k = 1; k <= n; ++k) {
       for (int a = 0; a < 2; ++a) {
         const BoundState b = working.at(k, a);
@@ -754,8 +757,14 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
             {1.0, w_zmp * std::abs(cbar(component(a), k - 1) - ref(a, k - 1) - o), lambda_scale});
         // Lower bound: mu >= 0 required; upper: mu <= 0.
         const double wrong = (b == BoundState::lower ? -mu : mu) / scale;
-        if (wrong > settings.multiplier_tolerance && wrong > worst)
-          worst = wrong, drop_k = k, drop_a = a;
+        if (!(wrong > settings.multiplier_tolerance)) continue;
+        if (wrong > worst) worst = wrong, drop_k = k, drop_a = a;
+        if (free_all) {  // mu of later samples reads cbar and lambda only, not the set
+          working.at(k, a) = BoundState::free;
+          set_stage_weights(k);
+          dirty = std::min(dirty, k - 1);
+          ++info.removed;
+        }
       }
     }
     for (int c = 0; c < 2 * m; ++c) {
@@ -768,6 +777,7 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
         worst = wrong, drop_k = 0, drop_shift = c;
     }
     if (drop_k == 0 && drop_shift < 0) return SolveStatus::solved;
+    if (free_all) continue;
     if (drop_k == 0) {
       working.footstep(drop_shift / 2, drop_shift % 2) = BoundState::free;
     } else {

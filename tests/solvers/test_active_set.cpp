@@ -270,6 +270,46 @@ TEST(ActiveSet, WrongHotStartIsCorrectedByRemovals) {
   }
 }
 
+// Sec. 6 step 2.5: the first removal frees every wrong-signed bound at once. With every bound
+// fixed the first EQP is the first iterate; one iteration later the set left must be the
+// bounds whose multipliers (an independent dense solve on the same set) have the right sign.
+TEST(ActiveSet, FirstRemovalFreesEveryWrongSignedBound) {
+  test::RandomProblemOptions o;
+  o.samples = 40;
+  o.outside = 0.2;
+  for (std::uint64_t seed = 330; seed < 340; ++seed) {
+    const Problem p = test::random_problem(seed, o);
+    ActiveSet guess;
+    guess.reset(o.samples);
+    for (int k = 1; k <= o.samples; ++k)
+      for (int a = 0; a < 2; ++a) guess.at(k, a) = (k + a) % 3 ? BoundState::lower : BoundState::upper;
+    const Solution fixed = test::solve_with_fixed_bounds(p, guess).solution;
+    const double mu_scale = std::max(1.0, fixed.bound_multiplier.cwiseAbs().maxCoeff());
+    ActiveSetSettings one;
+    one.max_iterations = 1;
+    ActiveSetSolver solver(o.samples, one);
+    ASSERT_EQ(solver.solve(p, guess), SolveStatus::iteration_limit) << seed;
+    int wrong = 0;
+    for (int k = 1; k <= o.samples; ++k) {
+      for (int a = 0; a < 2; ++a) {
+        const double mu = fixed.bound_multiplier(a, k - 1);
+        if (std::abs(mu) < 1e-6 * mu_scale) continue;  // too near zero to call
+        const bool right = guess.at(k, a) == BoundState::lower ? mu > 0.0 : mu < 0.0;
+        wrong += !right;
+        EXPECT_EQ(solver.active_set().at(k, a), right ? guess.at(k, a) : BoundState::free)
+            << seed << " k " << k << " axis " << a << " mu " << mu;
+      }
+    }
+    EXPECT_GT(wrong, 1) << seed;  // several at once, else this tests nothing
+    EXPECT_EQ(solver.info().removed, 2 * o.samples - solver.active_set().count()) << seed;
+    ActiveSetSolver full(o.samples), cold(o.samples);
+    ASSERT_EQ(full.solve(p, guess), SolveStatus::solved) << seed;
+    ASSERT_EQ(cold.solve(p), SolveStatus::solved) << seed;
+    EXPECT_NEAR(full.info().objective, cold.info().objective, 1e-9 * std::abs(cold.info().objective));
+    EXPECT_LT(compute_kkt_residuals(p, full.solution()).max_relative(), kKktTolerance);
+  }
+}
+
 TEST(ActiveSet, IterationLimitReturnsAFeasiblePoint) {
   test::RandomProblemOptions o;
   o.samples = 75;

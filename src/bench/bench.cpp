@@ -83,8 +83,11 @@ void derive(BenchResult& r) {
   const SequenceResult& w = r.walk;
   const SolverResult* hot = w.find("as-hot");
   const SolverResult* dense = w.find("dense");
+  const SolverResult* cold = w.find("as-cold");
   if (hot) add_aim(r, "median per QP at N = 75 under 5 us", "as-hot", hot->time.median, 5.0,
                    hot->time.median < 5.0);
+  if (cold) add_aim(r, "median per QP at N = 75 under 10 us", "as-cold", cold->time.median, 10.0,
+                    cold->time.median < 10.0);
   if (hot && dense) {
     const double ratio = dense->time.median / hot->time.median;
     add_aim(r, "dense (forming + solve) / sparse median at N = 75, at least 50", "as-hot", ratio,

@@ -105,6 +105,23 @@ TEST(BenchJson, HasTheDocumentedFields) {
   EXPECT_EQ(j["scenarios"].size(), 4u);
 }
 
+// Issue 2's two time aims, each against the walk's own median.
+TEST(BenchJson, AimsCarryTheTimeTargetsOfTheWalk) {
+  const BenchResult& r = small_run();
+  int found = 0;
+  for (const Aim& a : r.aims) {
+    const bool hot = a.aim == "median per QP at N = 75 under 5 us";
+    const bool cold = a.aim == "median per QP at N = 75 under 10 us";
+    if (!hot && !cold) continue;
+    ++found;
+    EXPECT_EQ(a.solver, hot ? "as-hot" : "as-cold");
+    EXPECT_EQ(a.value, r.walk.find(a.solver)->time.median);
+    EXPECT_EQ(a.target, hot ? 5.0 : 10.0);
+    EXPECT_EQ(a.met, a.value < a.target);
+  }
+  EXPECT_EQ(found, 2);
+}
+
 TEST(BenchJson, TableAndFile) {
   const std::string table = bench_table(small_run());
   for (const char* s : {"The paper's walk", "Scaling", "Sec. IV", "as-hot", "dense", "load average"})

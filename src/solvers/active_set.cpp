@@ -168,6 +168,8 @@ struct ActiveSetSolver::Workspace {
   double shift_multiplier(int c, double* scale = nullptr) const;
   Vector6 lagrangian_gradient(const Matrix6X& l, int k) const;
   double multiplier(int k, int axis) const;
+  double wrong_sign(int k, int axis, const Matrix6X& point) const;
+  int free_wrong_signed();
   // Algorithm 1 from the working set in `working`; guess: the guessed solution for the
   // feasible start (eq. 4.1), which is made only when it is needed.
   SolveStatus run(const Solution* guess);
@@ -551,6 +553,21 @@ double ActiveSetSolver::Workspace::multiplier(int k, int a) const {
          lagrangian_gradient(lambda, k)(component(a));
 }
 
+// omega of eq. (6.2) for the fixed component (k, a) at `point` (the iterate, or before one
+// the EQP solution, which holds fixed components on their bounds too): > 0 if mu has the
+// wrong sign. mu sums w (z - zref) and terms of lambda_k, lambda_{k+1} (eq. 5.8): its
+// rounding scales with their magnitudes, so the tolerance does too.
+double ActiveSetSolver::Workspace::wrong_sign(int k, int a, const Matrix6X& point) const {
+  const double o = m > 0 ? off(a, k - 1) : 0.0;
+  const double residual = point(component(a), k - 1) - ref(a, k - 1) - o;
+  const double mu = w_zmp * residual + lagrangian_gradient(lambda, k)(component(a));
+  double lambda_scale = lambda.col(k - 1).cwiseAbs().maxCoeff();
+  if (k < n) lambda_scale = std::max(lambda_scale, lambda.col(k).cwiseAbs().maxCoeff());
+  const double scale = std::max({1.0, w_zmp * std::abs(residual), lambda_scale});
+  // Lower bound: mu >= 0 required; upper: mu <= 0.
+  return (working.at(k, a) == BoundState::lower ? -mu : mu) / scale;
+}
+
 // nu of shift component c = 2 i + a, eq. (7.4): mu_i s_c + sum_k G_k(:, c)^T g_k with g_k the
 // ZMP components of E^T lambda (which equal R_k^T R_k mu_k - w_zmp e_k by stationarity).
 // scale: the magnitude of the summed terms, for the removal test.
@@ -613,12 +630,31 @@ int ActiveSetSolver::Workspace::add_violation_peaks() {
   return first;
 }
 
+// Before the first iterate: frees every fixed component whose multiplier at the EQP solution
+// (cbar_next) has the wrong sign. Returns the first sample changed (n + 1 if none).
+int ActiveSetSolver::Workspace::free_wrong_signed() {
+  int first = n + 1;
+  for (int k = 1; k <= n; ++k) {
+    for (int a = 0; a < 2; ++a) {
+      if (working.at(k, a) == BoundState::free) continue;
+      if (!(wrong_sign(k, a, cbar_next) > settings.multiplier_tolerance)) continue;
+      working.at(k, a) = BoundState::free;
+      set_stage_weights(k);
+      first = std::min(first, k);
+      ++info.removed;
+    }
+  }
+  return first;
+}
+
 SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   const bool exact = settings.mode == ActiveSetSettings::Mode::exact;
   // With footsteps the EQP is taken around the start's shifts: start first. Without, the
   // start waits for the first EQP: a hot start's first EQP is mostly feasible already.
   started = m > 0;
   if (started) feasible_start(guess);
+  bool first_round = true;    // of the guess (eq. 6.3)
+  bool first_removal = true;  // of the multiplier check (Sec. 6, step 2.5)
   int dirty = 0;  // first block row whose factor is out of date
   for (int k = 1; k <= n; ++k) set_stage_weights(k);
   for (int iter = 0; iter < settings.max_iterations; ++iter) {
@@ -653,7 +689,11 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
       // Eq. (6.3): while no iterate exists, an EQP solution beyond the bounds only names
       // bounds to fix, its violation peaks; the EQP is solved again with them.
       if (!feasible && exact && settings.guess_violation_peaks) {
-        const int first = add_violation_peaks();
+        // The first round also frees the given guess's wrong-signed bounds: the multipliers
+        // of an infeasible EQP are no proof, but a wrong hot start shows there (Sec. 6).
+        const int freed = first_round ? free_wrong_signed() : n + 1;
+        first_round = false;
+        const int first = std::min(add_violation_peaks(), freed);
         if (first <= n) {
           dirty = first - 1;
           continue;
@@ -742,21 +782,12 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
     // (docs/formulation.md Sec. 6, step 2.5: a wrong hot start is wrong in several places).
     double worst = 0.0;
     int drop_k = 0, drop_a = 0, drop_shift = -1;
-    const bool free_all = info.removed == 0 && m == 0;
+    const bool free_all = first_removal && m == 0;
     for (int k = 1; k <= n; ++k) {
       for (int a = 0; a < 2; ++a) {
         const BoundState b = working.at(k, a);
         if (b == BoundState::free) continue;
-        const double mu = multiplier(k, a);
-        // mu sums w (z - zref) and terms of lambda_k, lambda_{k+1} (eq. 5.8): its rounding
-        // scales with their magnitudes, so the tolerance does too (eq. 6.2).
-        double lambda_scale = lambda.col(k - 1).cwiseAbs().maxCoeff();
-        if (k < n) lambda_scale = std::max(lambda_scale, lambda.col(k).cwiseAbs().maxCoeff());
-        const double o = m > 0 ? off(a, k - 1) : 0.0;
-        const double scale = std::max(
-            {1.0, w_zmp * std::abs(cbar(component(a), k - 1) - ref(a, k - 1) - o), lambda_scale});
-        // Lower bound: mu >= 0 required; upper: mu <= 0.
-        const double wrong = (b == BoundState::lower ? -mu : mu) / scale;
+        const double wrong = wrong_sign(k, a, cbar);
         if (!(wrong > settings.multiplier_tolerance)) continue;
         if (wrong > worst) worst = wrong, drop_k = k, drop_a = a;
         if (free_all) {  // mu of later samples reads cbar and lambda only, not the set
@@ -777,6 +808,7 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
         worst = wrong, drop_k = 0, drop_shift = c;
     }
     if (drop_k == 0 && drop_shift < 0) return SolveStatus::solved;
+    first_removal = false;
     if (free_all) continue;
     if (drop_k == 0) {
       working.footstep(drop_shift / 2, drop_shift % 2) = BoundState::free;

@@ -150,6 +150,49 @@ TEST(ActiveSet, HotStartGivesTheColdOptimumWithFewerIterations) {
   EXPECT_GT(one_iteration, steps / 2);
 }
 
+// Eq. (6.3) on an EQP solution: `set` gains the farthest sample of each run of samples whose
+// component, free in `set` and not `on_bound`, lies beyond the same bound.
+ActiveSet with_violation_peaks(const Problem& p, const Solution& eqp, ActiveSet set,
+                               const ActiveSet& on_bound) {
+  for (int a = 0; a < 2; ++a) {
+    int peak = 0;
+    double farthest = 0.0;
+    BoundState side = BoundState::free;
+    for (int k = 1; k <= p.size() + 1; ++k) {
+      BoundState b = BoundState::free;
+      double beyond = 0.0;
+      if (k <= p.size() && set.at(k, a) == BoundState::free &&
+          on_bound.at(k, a) == BoundState::free) {
+        const PreviewSample& s = p.preview[static_cast<std::size_t>(k - 1)];
+        const Vector2 z = Eigen::Rotation2Dd(s.theta).inverse() * eqp.zmp(k);
+        if (z(a) < s.zmp_min(a)) b = BoundState::lower, beyond = s.zmp_min(a) - z(a);
+        if (z(a) > s.zmp_max(a)) b = BoundState::upper, beyond = z(a) - s.zmp_max(a);
+      }
+      if (peak > 0 && b != side) set.at(peak, a) = side, peak = 0;
+      if (b != BoundState::free && (peak == 0 || beyond > farthest))
+        peak = k, side = b, farthest = beyond;
+    }
+  }
+  return set;
+}
+
+// The point returned after one iteration of a guess round: the feasible start on `set`.
+void expect_start_on(const Problem& p, const ActiveSetSolver& solver, const ActiveSet& set,
+                     std::uint64_t seed) {
+  const KktResiduals r = compute_kkt_residuals(p, solver.solution());
+  EXPECT_LT(r.bound_violation, kKktTolerance) << seed;
+  EXPECT_LT(r.dynamics_relative, kKktTolerance) << seed;
+  for (int k = 1; k <= p.size(); ++k) {
+    const PreviewSample& s = p.preview[static_cast<std::size_t>(k - 1)];
+    const Vector2 z = Eigen::Rotation2Dd(s.theta).inverse() * solver.solution().zmp(k);
+    for (int a = 0; a < 2; ++a) {
+      const BoundState b = set.at(k, a);
+      if (b == BoundState::free) continue;
+      EXPECT_NEAR(z(a), b == BoundState::lower ? s.zmp_min(a) : s.zmp_max(a), 1e-12) << seed;
+    }
+  }
+}
+
 // Eq. (6.3) against its definition: with one iteration allowed, the working set left is
 // the violation peaks of the unconstrained optimum (an independent dense solve), and the
 // point returned is the feasible start on them.
@@ -162,30 +205,8 @@ TEST(ActiveSet, ViolationPeaksAreTheFarthestSampleOfEachRun) {
     const Problem p = test::random_problem(seed, o);
     ActiveSet none;
     none.reset(p.size());
-    Problem unbounded = p;
-    for (PreviewSample& s : unbounded.preview)
-      s.zmp_min.setConstant(-INFINITY), s.zmp_max.setConstant(INFINITY);
-    const Solution free = test::solve_with_fixed_bounds(unbounded, none).solution;
-    ActiveSet expected;
-    expected.reset(p.size());
-    for (int a = 0; a < 2; ++a) {
-      int peak = 0;
-      double farthest = 0.0;
-      BoundState side = BoundState::free;
-      for (int k = 1; k <= p.size() + 1; ++k) {
-        BoundState b = BoundState::free;
-        double beyond = 0.0;
-        if (k <= p.size()) {
-          const PreviewSample& s = p.preview[static_cast<std::size_t>(k - 1)];
-          const Vector2 z = Eigen::Rotation2Dd(s.theta).inverse() * free.zmp(k);
-          if (z(a) < s.zmp_min(a)) b = BoundState::lower, beyond = s.zmp_min(a) - z(a);
-          if (z(a) > s.zmp_max(a)) b = BoundState::upper, beyond = z(a) - s.zmp_max(a);
-        }
-        if (peak > 0 && b != side) expected.at(peak, a) = side, peak = 0;
-        if (b != BoundState::free && (peak == 0 || beyond > farthest))
-          peak = k, side = b, farthest = beyond;
-      }
-    }
+    const Solution free = test::solve_with_fixed_bounds(p, none).solution;
+    const ActiveSet expected = with_violation_peaks(p, free, none, none);
     ActiveSetSettings one;
     one.max_iterations = 1;
     ActiveSetSolver solver(p.size(), one);
@@ -198,20 +219,59 @@ TEST(ActiveSet, ViolationPeaksAreTheFarthestSampleOfEachRun) {
     ASSERT_EQ(status, SolveStatus::iteration_limit) << seed;
     EXPECT_EQ(solver.active_set().state, expected.state) << seed;
     EXPECT_EQ(solver.info().added, expected.count()) << seed;
-    const KktResiduals r = compute_kkt_residuals(p, solver.solution());
-    EXPECT_LT(r.bound_violation, kKktTolerance) << seed;
-    EXPECT_LT(r.dynamics_relative, kKktTolerance) << seed;
-    for (int k = 1; k <= p.size(); ++k) {
-      const PreviewSample& s = p.preview[static_cast<std::size_t>(k - 1)];
-      const Vector2 z = Eigen::Rotation2Dd(s.theta).inverse() * solver.solution().zmp(k);
-      for (int a = 0; a < 2; ++a) {
-        const BoundState b = expected.at(k, a);
-        if (b == BoundState::free) continue;
-        EXPECT_NEAR(z(a), b == BoundState::lower ? s.zmp_min(a) : s.zmp_max(a), 1e-12) << seed;
-      }
-    }
+    expect_start_on(p, solver, expected, seed);
   }
   EXPECT_GT(guessed, 20);  // the sweep must exercise the guess
+}
+
+// A hot start whose first EQP leaves the bounds: the first round frees the guessed bounds
+// whose multipliers have the wrong sign and adds the violation peaks, both read from that
+// EQP (here an independent dense solve on the guessed set).
+TEST(ActiveSet, FirstGuessRoundFreesWrongSignedBoundsAndAddsPeaks) {
+  int freed = 0, rounds = 0;
+  for (std::uint64_t seed = 650; seed < 680; ++seed) {
+    test::RandomProblemOptions o;
+    o.samples = 60;
+    o.outside = 0.4;
+    const Problem p = test::random_problem(seed, o);
+    ActiveSet guess;
+    guess.reset(p.size());
+    for (int k = 1; k <= p.size(); k += 5)  // a sparse guess, both sides
+      guess.at(k, k % 2) = (k / 5) % 2 ? BoundState::lower : BoundState::upper;
+    const test::DenseReference eqp = test::solve_with_fixed_bounds(p, guess);
+    if (!(eqp.max_free_violation > 0.0)) continue;  // a feasible first EQP: no guess round
+    ++rounds;
+    const double mu_scale = std::max(1.0, eqp.solution.bound_multiplier.cwiseAbs().maxCoeff());
+    ActiveSet kept = guess, ambiguous;
+    ambiguous.reset(p.size());
+    for (int k = 1; k <= p.size(); ++k) {
+      for (int a = 0; a < 2; ++a) {
+        if (guess.at(k, a) == BoundState::free) continue;
+        const double mu = eqp.solution.bound_multiplier(a, k - 1);
+        if (std::abs(mu) < 1e-6 * mu_scale) ambiguous.at(k, a) = guess.at(k, a);
+        const bool right = guess.at(k, a) == BoundState::lower ? mu > 0.0 : mu < 0.0;
+        if (!right) kept.at(k, a) = BoundState::free, ++freed;
+      }
+    }
+    const ActiveSet expected = with_violation_peaks(p, eqp.solution, kept, guess);
+    ActiveSetSettings one;
+    one.max_iterations = 1;
+    ActiveSetSolver solver(p.size(), one);
+    ASSERT_EQ(solver.solve(p, guess), SolveStatus::iteration_limit) << seed;
+    for (int k = 1; k <= p.size(); ++k) {
+      for (int a = 0; a < 2; ++a) {
+        if (ambiguous.at(k, a) != BoundState::free) continue;
+        EXPECT_EQ(solver.active_set().at(k, a), expected.at(k, a)) << seed << " k " << k;
+      }
+    }
+    expect_start_on(p, solver, solver.active_set(), seed);
+    ActiveSetSolver full(p.size()), cold(p.size());
+    ASSERT_EQ(full.solve(p, guess), SolveStatus::solved) << seed;
+    ASSERT_EQ(cold.solve(p), SolveStatus::solved) << seed;
+    EXPECT_NEAR(full.info().objective, cold.info().objective, 1e-9 * std::abs(cold.info().objective));
+  }
+  EXPECT_GT(rounds, 10);
+  EXPECT_GT(freed, 5);  // the sweep must free some
 }
 
 // The guess changes the path, not the optimum: the same objective and KKT conditions as

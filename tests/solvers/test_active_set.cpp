@@ -268,7 +268,8 @@ TEST(ActiveSet, FirstGuessRoundFreesWrongSignedBoundsAndAddsPeaks) {
     ActiveSetSolver full(p.size()), cold(p.size());
     ASSERT_EQ(full.solve(p, guess), SolveStatus::solved) << seed;
     ASSERT_EQ(cold.solve(p), SolveStatus::solved) << seed;
-    EXPECT_NEAR(full.info().objective, cold.info().objective, 1e-9 * std::abs(cold.info().objective));
+    EXPECT_NEAR(full.info().objective, cold.info().objective,
+                1e-9 * std::abs(cold.info().objective));
   }
   EXPECT_GT(rounds, 10);
   EXPECT_GT(freed, 5);  // the sweep must free some
@@ -342,7 +343,8 @@ TEST(ActiveSet, FirstRemovalFreesEveryWrongSignedBound) {
     ActiveSet guess;
     guess.reset(o.samples);
     for (int k = 1; k <= o.samples; ++k)
-      for (int a = 0; a < 2; ++a) guess.at(k, a) = (k + a) % 3 ? BoundState::lower : BoundState::upper;
+      for (int a = 0; a < 2; ++a)
+        guess.at(k, a) = (k + a) % 3 ? BoundState::lower : BoundState::upper;
     const Solution fixed = test::solve_with_fixed_bounds(p, guess).solution;
     const double mu_scale = std::max(1.0, fixed.bound_multiplier.cwiseAbs().maxCoeff());
     ActiveSetSettings one;
@@ -365,7 +367,8 @@ TEST(ActiveSet, FirstRemovalFreesEveryWrongSignedBound) {
     ActiveSetSolver full(o.samples), cold(o.samples);
     ASSERT_EQ(full.solve(p, guess), SolveStatus::solved) << seed;
     ASSERT_EQ(cold.solve(p), SolveStatus::solved) << seed;
-    EXPECT_NEAR(full.info().objective, cold.info().objective, 1e-9 * std::abs(cold.info().objective));
+    EXPECT_NEAR(full.info().objective, cold.info().objective,
+                1e-9 * std::abs(cold.info().objective));
     EXPECT_LT(compute_kkt_residuals(p, full.solution()).max_relative(), kKktTolerance);
   }
 }

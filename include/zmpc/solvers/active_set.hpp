@@ -41,8 +41,9 @@ struct ActiveSetSettings {
   /// Exact mode, no footstep variables: while the EQP solutions leave the bounds before a
   /// first iterate exists, each one adds its violation peaks to the working set, the
   /// farthest sample of every run of samples beyond the same bound (docs/formulation.md
-  /// eq. 6.3), instead of one bound per iteration from a start point. The optimum is the
-  /// same; a cold start on the paper's walk takes 2.1 iterations instead of 5.1.
+  /// eq. 6.3), instead of one bound per iteration from a start point; the first such round
+  /// also frees the guess's bounds whose multipliers at that EQP have the wrong sign. The
+  /// optimum is the same; a cold start on the paper's walk takes 2.1 iterations, not 5.1.
   bool guess_violation_peaks = true;
   double kkt_tolerance = 1e-9;
   /// When w_acceleration is 0 the Hessian is singular; as in Sec. V-C the solver then

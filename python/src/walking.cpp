@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "zmpc/walking/preview.hpp"
 #include "zmpc/walking/report.hpp"
 #include "zmpc/walking/scenario.hpp"
 #include "zmpc/walking/simulation.hpp"
@@ -257,6 +258,41 @@ void bind_walking(py::module_& parent) {
         return t;
       },
       py::arg("seconds"), "Seconds to ticks; ValueError unless a whole number of microseconds.");
+
+  // The hot-start map of the walk (docs/walking.md Sec. 6.2), for a control loop in Python.
+  m.def(
+      "match_samples",
+      [](const std::vector<Tick>& old_times, const std::vector<Tick>& new_times) {
+        auto increasing = [](const std::vector<Tick>& t, const char* name) {
+          for (std::size_t k = 1; k < t.size(); ++k)
+            if (!(t[k] > t[k - 1]))
+              throw py::value_error(std::string("match_samples: ") + name + "[" +
+                                    std::to_string(k) + "] = " + std::to_string(t[k]) +
+                                    ": must be later than " + name + "[" +
+                                    std::to_string(k - 1) + "] = " + std::to_string(t[k - 1]));
+        };
+        increasing(old_times, "old_times");
+        increasing(new_times, "new_times");
+        std::vector<int> from;
+        match_samples(old_times, new_times, from);
+        return from;
+      },
+      py::arg("old_times"), py::arg("new_times"),
+      "eq. W6.2: for each new sample time, the index of the old sample nearest in time (ties "
+      "to the later), or -1 past the old window; the times in ticks, increasing. Pass the "
+      "result to keep_terminal, then to ActiveSet.remap.");
+  m.def(
+      "keep_terminal",
+      [](std::vector<int> from, int old_samples) {
+        if (old_samples < 0)
+          throw py::value_error("keep_terminal: old_samples = " + std::to_string(old_samples) +
+                                ": must be >= 0");
+        keep_terminal(from, old_samples);
+        return from;
+      },
+      py::arg("from_"), py::arg("old_samples"),
+      "eq. W6.3: the map with the new last sample taking the old last one, and a sample that "
+      "took the old last one taking the one before it (as zmpc walk's hot start).");
 
   py::enum_<Side>(m, "Side").value("left", Side::left).value("right", Side::right);
   py::enum_<PhaseKind>(m, "PhaseKind")

@@ -219,3 +219,47 @@ def test_a_push_is_applied_and_reported():
     assert len(pushed) == 1 and tr["t"][pushed[0]] == pytest.approx(2.96, abs=1e-12)
     assert tr["push_vy"][pushed[0]] == pytest.approx(4 / 40)  # 4 N s on 40 kg
     assert walk["summary"]["fell"] == bool(np.max(tr["fall_distance"]) > 0.05)
+
+
+def test_hot_start_maps_match_the_nearest_old_sample():
+    # docs/walking.md W6.2-W6.3. A uniform grid moved by one sample: sample k takes k + 1,
+    # the last one is past the old window (-1); keep_terminal then gives it the old last one.
+    n, T = 6, 20000
+    old = [T * (k + 1) for k in range(n)]
+    new = [t + T for t in old]
+    m = walking.match_samples(old, new)
+    assert m == [1, 2, 3, 4, 5, -1]
+    assert walking.keep_terminal(m, n) == [1, 2, 3, 4, 4, 5]
+    assert walking.match_samples(old, old) == list(range(n))
+    # A nonuniform grid moving with the clock: every matched sample is the nearest in time,
+    # checked against every old sample (ties to the later one).
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        old = np.cumsum(rng.integers(5000, 30000, 40))
+        new = old[0] + np.cumsum(rng.integers(5000, 30000, 40)) + int(rng.integers(0, 40000))
+        m = walking.match_samples(old, new)
+        assert len(m) == len(new)
+        for t, j in zip(new, m):
+            if j < 0:
+                assert t > old[-1]
+                continue
+            d = np.abs(old - t)
+            assert d[j] == d.min()
+            assert j == np.flatnonzero(d == d.min())[-1]
+        kept = walking.keep_terminal(m, len(old))
+        assert kept[-1] == len(old) - 1
+        assert all(k != len(old) - 1 for k in kept[:-1])
+        guess = zmpc.ActiveSet(len(old))
+        guess.remap(kept)  # the map is what remap takes
+        assert guess.samples == len(new)
+
+
+def test_hot_start_maps_reject_bad_input():
+    with pytest.raises(ValueError, match=r"old_times\[2\] = 3: must be later than"):
+        walking.match_samples([1, 5, 3], [1, 2])
+    with pytest.raises(ValueError, match=r"new_times\[1\] = 1"):
+        walking.match_samples([1, 2], [1, 1])
+    with pytest.raises(ValueError, match="old_samples = -1"):
+        walking.keep_terminal([0, 1], -1)
+    with pytest.raises(TypeError):
+        walking.match_samples([0.5, 1.0], [1, 2])  # ticks are integers

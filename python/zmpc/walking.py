@@ -42,7 +42,9 @@ from ._zmpc.walking import (  # noqa: F401  (re-exported)
     WalkPlan,
     fall_region_distance,
     generate_footsteps,
+    keep_terminal,
     load_scenario,
+    match_samples,
     seconds_to_ticks,
     to_seconds,
 )

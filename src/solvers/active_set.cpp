@@ -163,8 +163,8 @@ struct ActiveSetSolver::Workspace {
   double solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam);
   void start_from_y(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu);
   bool solve_eqp_with_footsteps(double& defect);
-  double dynamics_defect(bool homogeneous, const Matrix6X& c, const Eigen::Matrix2Xd& uu);
-  void apply_correction(Matrix6X& c, Eigen::Matrix2Xd& uu);
+  // v -= D E^T dlambda (dlambda in rhs), then the dynamics defect of v into rhs, in one pass.
+  double correct_and_measure(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu);
   double shift_multiplier(int c, double* scale = nullptr) const;
   Vector6 lagrangian_gradient(const Matrix6X& l, int k) const;
   double multiplier(int k, int axis) const;
@@ -361,9 +361,8 @@ double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eige
     schur.solve(rhs.leftCols(n));
     if (pass == 0) lam.leftCols(n) = rhs.leftCols(n);
     else lam.leftCols(n) += rhs.leftCols(n);
-    apply_correction(c, uu);
     const double previous = defect;
-    defect = dynamics_defect(homogeneous, c, uu);  // into rhs
+    defect = correct_and_measure(homogeneous, c, uu);  // the defect into rhs
     // Stop at the tolerance, when out of passes, or when a pass no longer halves it.
     if (!(defect > settings.refinement_tolerance) || pass >= settings.refinement_steps ||
         defect > 0.5 * previous)
@@ -465,21 +464,48 @@ bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
   return true;
 }
 
-// rhs_k = A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k of (c, uu), world frame (x0 = 0 when
-// homogeneous); returns its largest entry relative to the magnitude of the terms of sample
-// k, as compute_kkt_residuals measures it, and infinity when an entry is not finite.
-double ActiveSetSolver::Workspace::dynamics_defect(bool homogeneous, const Matrix6X& c,
-                                                   const Eigen::Matrix2Xd& uu) {
-  // Both axes in the lanes of a Pair: this runs two or more times per EQP.
+// One pass over the samples (eq. 5.3, 5.9): first v -= D E^T dlambda, dlambda in rhs, where
+// E^T dlambda for cbar_k is Rbar_k^T (-dlambda_k + A_k^T dlambda_{k+1}) and for u_{k-1} it is
+// B_{k-1}^T dlambda_k; then rhs_k = A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k of the corrected
+// (c, uu), world frame (x0 = 0 when homogeneous). Sample k reads dlambda_k and dlambda_{k+1}
+// only, so its defect can replace dlambda_k at once. Returns the largest defect relative to
+// the magnitude of the terms of its sample, as compute_kkt_residuals measures it, and
+// infinity when an entry is not finite.
+double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6X& c,
+                                                       Eigen::Matrix2Xd& uu) {
+  const double inv_jerk = 1.0 / w_jerk;
   Pair p0 = Pair::Zero(), p1 = Pair::Zero(), p2 = Pair::Zero();  // x_{k-1}
   if (!homogeneous) p0 = rows(x0.data(), 0), p1 = rows(x0.data(), 1), p2 = rows(x0.data(), 2);
   double largest = 0.0, probe = 0.0;  // std::max drops NaN: probe sums every entry
+  Pair l0 = rows(rhs.col(0).data(), 0), l1 = rows(rhs.col(0).data(), 1);
+  Pair l2 = rows(rhs.col(0).data(), 2);  // dlambda_k
   for (int k = 1; k <= n; ++k) {
-    const double* ck = c.col(k - 1).data();
-    const Pair x0k = rotate(rot(0, k - 1), rot(1, k - 1), rows(ck, 0));  // z_k = R_k zbar_k
-    const Pair x1k = rows(ck, 1), x2k = rows(ck, 2);
-    const SampleDynamics& d = schur.stage(k - 1).dynamics;
-    const Pair ua = pair(uu.col(k - 1).data());
+    // The correction of cbar_k and u_{k-1}.
+    Pair g0 = -l0, g1 = -l1, g2 = -l2;
+    Pair n0 = Pair::Zero(), n1 = Pair::Zero(), n2 = Pair::Zero();  // dlambda_{k+1}
+    if (k < n) {
+      const SampleDynamics& a = schur.stage(k).dynamics;
+      const double* ln = rhs.col(k).data();
+      n0 = rows(ln, 0), n1 = rows(ln, 1), n2 = rows(ln, 2);
+      g0 += n0;
+      g1 += a.T * n0 + n1;
+      g2 += a.a13 * n0 + a.T * n1 + n2;
+    }
+    const double cs = rot(0, k - 1), sn = rot(1, k - 1);
+    g0 = rotate_back(cs, sn, g0);
+    const SchurStage& st = schur.stage(k - 1);
+    const double* dd = st.d_state.data();
+    double* ck = c.col(k - 1).data();
+    const Pair zbar = rows(ck, 0) - rows(dd, 0) * g0;
+    const Pair x1k = rows(ck, 1) - rows(dd, 1) * g1, x2k = rows(ck, 2) - rows(dd, 2) * g2;
+    store_rows(ck, 0, zbar), store_rows(ck, 1, x1k), store_rows(ck, 2, x2k);
+    const SampleDynamics& d = st.dynamics;
+    double* uk = uu.col(k - 1).data();
+    const Pair ua = pair(uk) - inv_jerk * (d.b1 * l0 + d.b2 * l1 + d.T * l2);
+    store_pair(uk, ua);
+    l0 = n0, l1 = n1, l2 = n2;
+    // The defect of sample k, into rhs_k (dlambda_k is read).
+    const Pair x0k = rotate(cs, sn, zbar);  // z_k = R_k zbar_k
     const Pair r0 = p0 + d.T * p1 + d.a13 * p2 + d.b1 * ua - x0k;
     const Pair r1 = p1 + d.T * p2 + d.b2 * ua - x1k;
     const Pair r2 = p2 + d.T * ua - x2k;
@@ -504,35 +530,6 @@ double ActiveSetSolver::Workspace::dynamics_defect(bool homogeneous, const Matri
   }
   // Every entry of c and uu enters rhs: a non-finite iterate is never a small defect.
   return std::isfinite(probe) ? largest : INFINITY;
-}
-
-// v -= D E^T dlambda, dlambda in rhs: E^T dlambda for cbar_k is
-// Rbar_k^T (-dlambda_k + A_k^T dlambda_{k+1}), for u_{k-1} it is B_{k-1}^T dlambda_k (eq. 5.3).
-void ActiveSetSolver::Workspace::apply_correction(Matrix6X& c, Eigen::Matrix2Xd& uu) {
-  const double inv_jerk = 1.0 / w_jerk;
-  for (int k = 1; k <= n; ++k) {  // lagrangian_gradient and transposed_input, inlined
-    const double* l = rhs.col(k - 1).data();
-    const Pair l0 = rows(l, 0), l1 = rows(l, 1), l2 = rows(l, 2);
-    Pair g0 = -l0, g1 = -l1, g2 = -l2;
-    if (k < n) {
-      const SampleDynamics& a = schur.stage(k).dynamics;
-      const double* ln = rhs.col(k).data();
-      const Pair n0 = rows(ln, 0), n1 = rows(ln, 1), n2 = rows(ln, 2);
-      g0 += n0;
-      g1 += a.T * n0 + n1;
-      g2 += a.a13 * n0 + a.T * n1 + n2;
-    }
-    g0 = rotate_back(rot(0, k - 1), rot(1, k - 1), g0);
-    const SchurStage& st = schur.stage(k - 1);
-    const double* dd = st.d_state.data();
-    double* ck = c.col(k - 1).data();
-    store_rows(ck, 0, rows(ck, 0) - rows(dd, 0) * g0);
-    store_rows(ck, 1, rows(ck, 1) - rows(dd, 1) * g1);
-    store_rows(ck, 2, rows(ck, 2) - rows(dd, 2) * g2);
-    const SampleDynamics& d = st.dynamics;
-    double* uk = uu.col(k - 1).data();
-    store_pair(uk, pair(uk) - inv_jerk * (d.b1 * l0 + d.b2 * l1 + d.T * l2));
-  }
 }
 
 // E^T l restricted to cbar_k, in the rotated variables.

@@ -220,7 +220,8 @@ TEST(Scenario, HeightProfileAndSolver) {
   const std::string with = std::string(kBase) +
                            "height:\n  interpolation: linear\n  knots:\n"
                            "    - {t: 1, z: 0.8}\n    - {t: 3, z: 0.7}\n"
-                           "solver: {mode: approximate, max_iterations: 50, hot_start: false}\n";
+                           "solver: {mode: approximate, max_iterations: 50, hot_start: false,\n"
+                           "         guess_violation_peaks: false, check_kkt: false}\n";
   const Scenario s = parse_scenario(with, "walk.yaml");
   EXPECT_DOUBLE_EQ(s.height.at(0), 0.8);
   EXPECT_DOUBLE_EQ(s.height.at(2000000), 0.75);  // linear midpoint
@@ -228,6 +229,11 @@ TEST(Scenario, HeightProfileAndSolver) {
   EXPECT_EQ(s.solver.label(), "as-approximate");
   EXPECT_EQ(s.solver.active_set.max_iterations, 50);
   EXPECT_FALSE(s.solver.hot_start);
+  EXPECT_FALSE(s.solver.active_set.guess_violation_peaks);
+  EXPECT_FALSE(s.solver.active_set.check_kkt);
+  const Scenario defaults = parse_scenario(kBase, "walk.yaml");
+  EXPECT_TRUE(defaults.solver.active_set.guess_violation_peaks);
+  EXPECT_TRUE(defaults.solver.active_set.check_kkt);
   std::string bad = with;
   bad.replace(bad.find("{t: 3, z: 0.7}"), 14, "{t: 0.5, z: 0.7}");
   EXPECT_NE(error_of(bad).find("height.knots[1].t = 0.5: must be later than the previous"),
@@ -237,6 +243,9 @@ TEST(Scenario, HeightProfileAndSolver) {
             std::string::npos);
   EXPECT_NE(error_of(std::string(kBase) + "solver: {hot_start: maybe}\n")
                 .find("solver.hot_start = maybe: must be true or false"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kBase) + "solver: {check_kkt: 1e-9}\n")
+                .find("solver.check_kkt = 1e-9: must be true or false"),
             std::string::npos);
 }
 

@@ -167,7 +167,7 @@ struct ActiveSetSolver::Workspace {
   double correct_and_measure(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu);
   double shift_multiplier(int c, double* scale = nullptr) const;
   Vector6 lagrangian_gradient(const Matrix6X& l, int k) const;
-  double multiplier(int k, int axis) const;
+  double multiplier(int k, int axis, const Matrix6X& point) const;
   double wrong_sign(int k, int axis, const Matrix6X& point) const;
   int free_wrong_signed();
   // Algorithm 1 from the working set in `working`; guess: the guessed solution for the
@@ -542,22 +542,22 @@ Vector6 ActiveSetSolver::Workspace::lagrangian_gradient(const Matrix6X& l, int k
   return g;
 }
 
-// mu of a fixed ZMP component: the gradient of the Lagrangian in it, eq. (5.8), the
-// reference moved with the footsteps (eq. 7.1).
-double ActiveSetSolver::Workspace::multiplier(int k, int a) const {
+// mu of a fixed ZMP component at `point` (the iterate, or before one the EQP solution, which
+// holds fixed components on their bounds too): the gradient of the Lagrangian in it,
+// eq. (5.8), the reference moved with the footsteps (eq. 7.1).
+double ActiveSetSolver::Workspace::multiplier(int k, int a, const Matrix6X& point) const {
   const double o = m > 0 ? off(a, k - 1) : 0.0;
-  return w_zmp * (cbar(component(a), k - 1) - ref(a, k - 1) - o) +
+  return w_zmp * (point(component(a), k - 1) - ref(a, k - 1) - o) +
          lagrangian_gradient(lambda, k)(component(a));
 }
 
-// omega of eq. (6.2) for the fixed component (k, a) at `point` (the iterate, or before one
-// the EQP solution, which holds fixed components on their bounds too): > 0 if mu has the
-// wrong sign. mu sums w (z - zref) and terms of lambda_k, lambda_{k+1} (eq. 5.8): its
-// rounding scales with their magnitudes, so the tolerance does too.
+// omega of eq. (6.2) for the fixed component (k, a) at `point`: > 0 if mu has the wrong
+// sign. mu sums w (z - zref) and terms of lambda_k, lambda_{k+1} (eq. 5.8): its rounding
+// scales with their magnitudes, so the tolerance does too.
 double ActiveSetSolver::Workspace::wrong_sign(int k, int a, const Matrix6X& point) const {
   const double o = m > 0 ? off(a, k - 1) : 0.0;
   const double residual = point(component(a), k - 1) - ref(a, k - 1) - o;
-  const double mu = w_zmp * residual + lagrangian_gradient(lambda, k)(component(a));
+  const double mu = multiplier(k, a, point);
   double lambda_scale = lambda.col(k - 1).cwiseAbs().maxCoeff();
   if (k < n) lambda_scale = std::max(lambda_scale, lambda.col(k).cwiseAbs().maxCoeff());
   const double scale = std::max({1.0, w_zmp * std::abs(residual), lambda_scale});
@@ -835,7 +835,7 @@ void ActiveSetSolver::Workspace::write_solution(const Problem& p) {
     solution.dynamics_multiplier.col(k - 1) = lambda.col(k - 1);
     for (int a = 0; a < 2; ++a)
       solution.bound_multiplier(a, k - 1) =
-          working.at(k, a) == BoundState::free ? 0.0 : multiplier(k, a);
+          working.at(k, a) == BoundState::free ? 0.0 : multiplier(k, a, cbar);
   }
   info.objective = objective(p, solution);
   info.active_set_size = working.count();

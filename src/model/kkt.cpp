@@ -300,18 +300,24 @@ void footstep_residuals(const Problem& p, const Solution& s, const Weights& w,
 
 // The samples' terms of the objective, eq. (2.1), with the references moved by the shifts
 // (eq. 7.1) when kShifts.
+// Both axes of each term in a Pair, summed x then y: the same operations as per-axis
+// squared norms.
 template <bool kShifts>
 double sample_objective(const Problem& p, const Solution& s, const FootstepRows* feet) {
   const Weights& w = p.weights;
+  const double c_jerk = 0.5 * w.jerk, c_zmp = 0.5 * w.zmp, c_velocity = 0.5 * w.velocity;
+  const double c_acceleration = 0.5 * w.acceleration;
+  const auto squared = [](const Pair& v) { return v(0) * v(0) + v(1) * v(1); };
   double f = 0.0;
   for (int k = 1; k <= p.size(); ++k) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
-    f += 0.5 * w.jerk * s.jerk.col(k - 1).squaredNorm();
-    Vector2 shift = Vector2::Zero();
-    if (kShifts) shift = support_shift(q, feet).matrix();
-    f += 0.5 * w.zmp * (s.zmp(k) - q.zmp_ref - shift).squaredNorm();
-    f += 0.5 * w.velocity * s.velocity(k).squaredNorm();
-    f += 0.5 * w.acceleration * s.acceleration(k).squaredNorm();
+    const double* x = s.state.col(k - 1).data();
+    f += c_jerk * squared(pair(s.jerk.col(k - 1).data()));
+    Pair e = rows(x, 0) - pair(q.zmp_ref.data());
+    if (kShifts) e -= support_shift(q, feet);
+    f += c_zmp * squared(e);
+    f += c_velocity * squared(rows(x, 1));
+    f += c_acceleration * squared(rows(x, 2));
   }
   return f;
 }

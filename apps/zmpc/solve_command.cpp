@@ -22,6 +22,7 @@ struct SolveOptions {
   std::string solver = "as";
   std::string mode;           // empty: the solver's default
   int max_iterations = 0;     // 0: the solver's default
+  bool no_guess = false;
   bool compact = false;
 };
 
@@ -56,11 +57,15 @@ void run_solve(const SolveOptions& options) {
   if (options.max_iterations > 0 && !entry.takes_max_iterations)
     throw std::invalid_argument("--max-iterations: --solver " + std::string(entry.name) +
                                 " has no iteration limit");
+  if (options.no_guess && !entry.takes_guess)
+    throw std::invalid_argument("--no-guess: --solver " + std::string(entry.name) +
+                                " has no cold-start guess");
   const Problem problem = read_problem_file(options.input);
 
   SolveRequest request;
   request.mode = options.mode;
   request.max_iterations = options.max_iterations;
+  request.guess_violation_peaks = !options.no_guess;
   SolverRun run;
   entry.solve(problem, request, run);
   run.info.message = run.message.c_str();
@@ -101,6 +106,9 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--max-iterations", options->max_iterations,
                   "Iteration limit (default: the solver's); a solve that reaches it exits 1")
       ->check(CLI::Range(1, 1000000000));
+  cmd->add_flag("--no-guess", options->no_guess,
+                "Active set: add one bound per iteration from the feasible start instead of "
+                "guessing the violation peaks (guess_violation_peaks = false)");
   cmd->add_flag("--compact", options->compact, "Write the solution on one line");
   cmd->callback([options] { run_solve(*options); });
 }

@@ -23,6 +23,7 @@ void run_active_set(const Problem& problem, const SolveRequest& request, SolverR
   ActiveSetSettings settings;  // defaults, cold start
   if (request.mode == "approximate") settings.mode = ActiveSetSettings::Mode::approximate;
   if (request.max_iterations > 0) settings.max_iterations = request.max_iterations;
+  settings.guess_violation_peaks = request.guess_violation_peaks;
   ActiveSetSolver solver(problem.size(), settings,
                          std::min(problem.footstep_count(), kMaxActiveSetFootsteps));
   solver.solve(problem);
@@ -47,11 +48,11 @@ void run_interior_point(const Problem& problem, const SolveRequest& request, Sol
 
 constexpr SolverEntry kSolvers[] = {
     {"as", "exact primal active set (ActiveSetSolver), the default", run_active_set,
-     "exact, approximate", true},
+     "exact, approximate", true, true},
     {"ip", "interior point (InteriorPointSolver)", run_interior_point, "primal-dual, barrier",
-     true},
+     true, false},
     {"dense", "dense condensed formulation, Goldfarb-Idnani (the paper's baseline)", run_dense,
-     nullptr, false},
+     nullptr, false, false},
 };
 
 }  // namespace

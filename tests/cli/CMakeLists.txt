@@ -67,6 +67,8 @@ zmpc_cli_test(solver_unknown 2 [[^zmpc: --solver qp: unknown solver \(available:
               solve --solver qp ${data}/good.json)
 zmpc_cli_test(mode_unknown 2 [[^zmpc: --mode fast: unknown mode of --solver as \(available: exact, approximate\)$]]
               solve --mode fast ${data}/good.json)
+zmpc_cli_test(no_guess_ip 2 [[^zmpc: --no-guess: --solver ip has no cold-start guess$]]
+              solve --solver ip --no-guess ${data}/good.json)
 zmpc_cli_test(unknown_option 2 [[^zmpc: .*--frobnicate]] solve --frobnicate ${data}/good.json)
 add_test(NAME cli.no_command COMMAND ${check} --exit 2 --stderr [[^zmpc: A subcommand is required]]
          -- ${zmpc})
@@ -83,6 +85,7 @@ zmpc_cli_test(straight_walk 0 "" solve ${problems}/straight_walk.json)
 zmpc_cli_test(straight_walk_approximate 0 "" solve --mode approximate
               ${problems}/straight_walk.json)
 zmpc_cli_test(turning_walk 0 "" solve --compact ${problems}/turning_walk.json)
+zmpc_cli_test(turning_walk_no_guess 0 "" solve --no-guess ${problems}/turning_walk.json)
 zmpc_cli_test(straight_walk_dense 0 "" solve --solver dense ${problems}/straight_walk.json)
 zmpc_cli_test(straight_walk_ip 0 "" solve --solver ip ${problems}/straight_walk.json)
 zmpc_cli_test(turning_walk_ip_barrier 0 "" solve --solver ip --mode barrier
@@ -103,6 +106,7 @@ target_link_libraries(check_solution PRIVATE zmpc::zmpc nlohmann_json::nlohmann_
                       zmpc_warnings)
 foreach(case good:${data}/good.json com_form:${data}/com_form.json
         straight_walk:${problems}/straight_walk.json turning_walk:${problems}/turning_walk.json
+        turning_walk_no_guess:${problems}/turning_walk.json
         straight_walk_approximate:${problems}/straight_walk.json
         straight_walk_dense:${problems}/straight_walk.json
         straight_walk_ip:${problems}/straight_walk.json

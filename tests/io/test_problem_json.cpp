@@ -19,7 +19,9 @@
 
 #include "random_problem.hpp"
 #include "zmpc/io/problem_json.hpp"
+#include "zmpc/io/solve.hpp"
 #include "zmpc/model/kkt.hpp"
+#include "zmpc/solvers/active_set.hpp"
 
 namespace zmpc {
 namespace {
@@ -497,6 +499,45 @@ TEST(SolutionJson, SizeMismatchIsAnError) {
   Solution s;
   s.resize(4);
   EXPECT_THROW(solution_to_json(p, s, SolveInfo{}, "as"), std::invalid_argument);
+}
+
+// `zmpc solve --no-guess`: the request reaches ActiveSetSettings::guess_violation_peaks. The
+// table's "as" gives what an ActiveSetSolver with the same setting gives, the same bits and
+// iterations, and the two settings the same optimum; the problems bind heavily, so without
+// the guess some take more iterations (otherwise the comparison would prove nothing).
+TEST(SolverTable, NoGuessRequestReachesTheActiveSetSettings) {
+  const SolverEntry* as = find_solver_entry("as");
+  ASSERT_NE(as, nullptr);
+  ASSERT_TRUE(as->takes_guess);
+  EXPECT_FALSE(find_solver_entry("ip")->takes_guess);
+  EXPECT_FALSE(find_solver_entry("dense")->takes_guess);
+  test::RandomProblemOptions options;
+  options.outside = 0.5;
+  int more = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Problem p = test::random_problem(seed, options);
+    double objective[2] = {};
+    int iterations[2] = {};
+    for (const bool guess : {true, false}) {
+      SolveRequest request;
+      request.guess_violation_peaks = guess;
+      SolverRun run;
+      as->solve(p, request, run);
+      ASSERT_EQ(run.info.status, SolveStatus::solved) << "seed " << seed;
+      ActiveSetSettings settings;
+      settings.guess_violation_peaks = guess;
+      ActiveSetSolver direct(p.size(), settings);
+      ASSERT_EQ(direct.solve(p), SolveStatus::solved);
+      EXPECT_EQ(run.info.iterations, direct.info().iterations) << "seed " << seed;
+      EXPECT_EQ(run.info.objective, direct.info().objective) << "seed " << seed;
+      objective[guess ? 0 : 1] = run.info.objective;
+      iterations[guess ? 0 : 1] = run.info.iterations;
+    }
+    EXPECT_NEAR(objective[1], objective[0], 1e-9 * std::max(1.0, std::abs(objective[0])))
+        << "seed " << seed;
+    more += iterations[1] > iterations[0];
+  }
+  EXPECT_GT(more, 0);
 }
 
 }  // namespace

@@ -16,6 +16,8 @@ namespace zmpc {
 struct SolveRequest {
   std::string mode;
   int max_iterations = 0;
+  /// The active set's cold-start guess (ActiveSetSettings::guess_violation_peaks).
+  bool guess_violation_peaks = true;
 };
 
 /// What a solver leaves: the solution, its info, and its message (copied: info.message
@@ -35,6 +37,7 @@ struct SolverEntry {
   SolveFunction solve;
   const char* modes;  ///< ", "-separated, the default first; nullptr: none
   bool takes_max_iterations;
+  bool takes_guess;   ///< whether SolveRequest::guess_violation_peaks applies
 };
 
 /// The table ("as", "ip", "dense"), in that order, and its size.

@@ -64,7 +64,7 @@ const SolverEntry& find_solver(const std::string& name) {
 /// The text `zmpc solve` would print for this problem and these options.
 std::string solve_json(const py::object& problem_obj, const std::string& solver,
                        const py::object& mode_obj, const py::object& max_iterations_obj,
-                       int indent) {
+                       int indent, const py::object& guess_obj) {
   const SolverEntry& entry = find_solver(solver);
   SolveRequest options;
   if (!mode_obj.is_none()) {
@@ -92,6 +92,14 @@ std::string solve_json(const py::object& problem_obj, const std::string& solver,
       throw py::value_error("max_iterations: solver '" + std::string(entry.name) +
                             "' has no iteration limit");
   }
+  // `zmpc solve --no-guess` is guess_violation_peaks=False.
+  if (!py::isinstance<py::bool_>(guess_obj))
+    throw py::type_error("guess_violation_peaks = " + value_string(guess_obj) +
+                         ": expected a bool, got " + type_name(guess_obj));
+  options.guess_violation_peaks = guess_obj.cast<bool>();
+  if (!options.guess_violation_peaks && !entry.takes_guess)
+    throw py::value_error("guess_violation_peaks: solver '" + std::string(entry.name) +
+                          "' has no cold-start guess");
   const Problem problem = problem_of(problem_obj);
   py::gil_scoped_release release;
   SolverRun run;
@@ -142,7 +150,7 @@ void bind_io(py::module_& m) {
       "The solution file of `zmpc solve` (objective and kkt recomputed from the problem).");
   m.def("_solve_json", &solve_json, py::arg("problem"), py::arg("solver") = "as",
         py::arg("mode") = py::none(), py::arg("max_iterations") = py::none(),
-        py::arg("indent") = 2,
+        py::arg("indent") = 2, py::arg("guess_violation_peaks") = true,
         "The JSON text `zmpc solve` prints (see zmpc.solve).");
   m.def("_available_solvers", &available_solvers);
 

@@ -28,7 +28,8 @@ IP_OPTIONS = [{"solver": "ip"}, {"solver": "ip", "mode": "barrier"},
 
 @pytest.mark.parametrize("name", ["straight_walk.json", "turning_walk.json"])
 @pytest.mark.parametrize("options", [{}, {"solver": "dense"}, {"mode": "approximate"},
-                                     {"mode": "exact", "max_iterations": 2}] +
+                                     {"mode": "exact", "max_iterations": 2},
+                                     {"guess_violation_peaks": False}] +
                          (IP_OPTIONS if zmpc.HAVE_INTERIOR_POINT else []))
 def test_solve_gives_the_dict_the_cli_prints(cli, name, options):
     path = PROBLEMS / name
@@ -39,6 +40,8 @@ def test_solve_gives_the_dict_the_cli_prints(cli, name, options):
         args += ["--mode", options["mode"]]
     if "max_iterations" in options:
         args += ["--max-iterations", options["max_iterations"]]
+    if options.get("guess_violation_peaks") is False:
+        args += ["--no-guess"]
     run = run_cli(cli, *args)
     if run.returncode == 2 and "not available yet" in run.stderr:
         pytest.skip("this zmpc executable does not offer " + " ".join(map(str, args[1:])))
@@ -132,5 +135,10 @@ def test_solver_options_are_checked_as_the_cli_does():
         zmpc.solve(text, solver="dense", max_iterations=3)
     with pytest.raises(ValueError, match=r"^max_iterations = 0: must be at least 1"):
         zmpc.solve(text, max_iterations=0)
+    with pytest.raises(ValueError,
+                       match=r"^guess_violation_peaks: solver 'dense' has no cold-start guess"):
+        zmpc.solve(text, solver="dense", guess_violation_peaks=False)
+    with pytest.raises(TypeError, match=r"^guess_violation_peaks = 0: expected a bool"):
+        zmpc.solve(text, guess_violation_peaks=0)
     with pytest.raises(TypeError, match=r"^problem: expected a dict or a JSON string"):
         zmpc.solve(42)

@@ -65,12 +65,14 @@ __version__ = getattr(_zmpc, "__version__", "unknown")
 from . import bench, walking  # noqa: E402,F401
 
 
-def solve_json(problem, solver="as", mode=None, max_iterations=None, indent=2):
+def solve_json(problem, solver="as", mode=None, max_iterations=None, indent=2,
+               guess_violation_peaks=True):
     """The JSON text that `zmpc solve` prints for `problem` (see solve())."""
-    return _zmpc._solve_json(problem, solver, mode, max_iterations, indent)
+    return _zmpc._solve_json(problem, solver, mode, max_iterations, indent,
+                             guess_violation_peaks)
 
 
-def solve(problem, solver="as", mode=None, max_iterations=None):
+def solve(problem, solver="as", mode=None, max_iterations=None, guess_violation_peaks=True):
     """Solve one walking QP exactly as `zmpc solve` does and return the dict it prints.
 
     problem: the JSON problem of `zmpc solve` as a dict (json.load) or a JSON string, or a
@@ -80,6 +82,8 @@ def solve(problem, solver="as", mode=None, max_iterations=None):
         (DenseSolver), the names of `zmpc solve --solver`.
     mode: for "as", "exact" (default) or "approximate" (--mode).
     max_iterations: the iteration limit (--max-iterations), for "as".
+    guess_violation_peaks: False is --no-guess, for "as": one bound per iteration from the
+        feasible start instead of the violation-peak guess (the same optimum).
 
     Returns {"status", "solver", "objective", "iterations", "added", "removed",
     "active_set_size", "kkt": {...}, "time_us", ["message",] "samples": [{"jerk", "zmp",
@@ -87,7 +91,8 @@ def solve(problem, solver="as", mode=None, max_iterations=None):
     output. A solve that does not reach status "solved" still returns its dict (the CLI
     exits 1 then); check result["status"].
     """
-    return _json.loads(solve_json(problem, solver, mode, max_iterations, indent=-1))
+    return _json.loads(solve_json(problem, solver, mode, max_iterations, indent=-1,
+                                  guess_violation_peaks=guess_violation_peaks))
 
 
 def available_solvers():

@@ -93,10 +93,7 @@ std::string solve_json(const py::object& problem_obj, const std::string& solver,
                             "' has no iteration limit");
   }
   // `zmpc solve --no-guess` is guess_violation_peaks=False.
-  if (!py::isinstance<py::bool_>(guess_obj))
-    throw py::type_error("guess_violation_peaks = " + value_string(guess_obj) +
-                         ": expected a bool, got " + type_name(guess_obj));
-  options.guess_violation_peaks = guess_obj.cast<bool>();
+  options.guess_violation_peaks = field_value<bool>(guess_obj, "guess_violation_peaks");
   if (!options.guess_violation_peaks && !entry.takes_guess)
     throw py::value_error("guess_violation_peaks: solver '" + std::string(entry.name) +
                           "' has no cold-start guess");

@@ -138,7 +138,8 @@ def test_solver_options_are_checked_as_the_cli_does():
     with pytest.raises(ValueError,
                        match=r"^guess_violation_peaks: solver 'dense' has no cold-start guess"):
         zmpc.solve(text, solver="dense", guess_violation_peaks=False)
-    with pytest.raises(TypeError, match=r"^guess_violation_peaks = 0: expected a bool"):
+    with pytest.raises(TypeError, match=r"^guess_violation_peaks = 0: expected True or False"):
         zmpc.solve(text, guess_violation_peaks=0)
+    assert zmpc.solve(text, guess_violation_peaks=np.False_)["status"] == "solved"
     with pytest.raises(TypeError, match=r"^problem: expected a dict or a JSON string"):
         zmpc.solve(42)

@@ -299,9 +299,8 @@ void footstep_residuals(const Problem& p, const Solution& s, const Weights& w,
 }
 
 // The samples' terms of the objective, eq. (2.1), with the references moved by the shifts
-// (eq. 7.1) when kShifts.
-// Both axes of each term in a Pair, summed x then y: the same operations as per-axis
-// squared norms.
+// (eq. 7.1) when kShifts; both axes of each term in a Pair, summed x then y (the operations
+// of per-axis squared norms).
 template <bool kShifts>
 double sample_objective(const Problem& p, const Solution& s, const FootstepRows* feet) {
   const Weights& w = p.weights;

@@ -1,6 +1,8 @@
 #include "zmpc/solvers/schur.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <Eigen/Cholesky>
 
@@ -39,15 +41,51 @@ void add_input(Matrix6& m, int o, const SampleDynamics& d, double du) {
 
 }  // namespace
 
-void BlockTridiagonalSchur::reserve(int max_blocks) {
+void BlockTridiagonalSchur::reserve(int max_blocks, bool coupled_rows) {
   const std::size_t n = static_cast<std::size_t>(max_blocks);
   stages_.resize(n);
   rows_.resize(n);
-  coupled_rows_.resize(n);
+  coupled_rows_.resize(coupled_rows ? n : 0);
   coupled_.assign(n, 0);
 }
 
-void BlockTridiagonalSchur::set_size(int n) { n_ = n; }
+void BlockTridiagonalSchur::set_size(int n) {
+  // The last row has no K and Q: when N grows, the old last row is no longer complete.
+  if (n != n_) factored_ = std::max(0, std::min(factored_, n > n_ ? n_ - 1 : n));
+  n_ = n;
+}
+
+// Bits, not values: -0.0 and 0.0 differ (refactoring then is merely unneeded) and the
+// layout has no padding, so equal bytes are equal inputs.
+static_assert(sizeof(SchurStage) == 14 * sizeof(double), "SchurStage must have no padding");
+
+bool BlockTridiagonalSchur::factor_as(const BlockTridiagonalSchur& source) {
+  const int n = source.size();
+  set_size(n);
+  const std::size_t bytes = sizeof(SchurStage);
+  int first = factored_;
+  if (std::memcmp(stages_.data(), source.stages_.data(), static_cast<std::size_t>(n) * bytes)) {
+    int j = 0;
+    while (std::memcmp(&stages_[static_cast<std::size_t>(j)],
+                       &source.stages_[static_cast<std::size_t>(j)], bytes) == 0)
+      ++j;
+    first = std::min(first, std::max(j - 1, 0));
+  }
+  if (first >= n) return true;
+  std::copy(source.stages_.begin() + first, source.stages_.begin() + n, stages_.begin() + first);
+  return factor(first);
+}
+
+void BlockTridiagonalSchur::copy_rows(const BlockTridiagonalSchur& other, int count) {
+  const std::size_t c = static_cast<std::size_t>(count);
+  std::copy_n(other.rows_.begin(), c, rows_.begin());
+  std::copy_n(other.coupled_.begin(), c, coupled_.begin());
+  // Coupled rows from the first coupled one on (none in a factor reserved without them).
+  for (std::size_t i = static_cast<std::size_t>(std::min(other.first_coupled_, count)); i < c; ++i)
+    coupled_rows_[i] = other.coupled_rows_[i];
+  first_coupled_ = other.first_coupled_;
+  factored_ = count;
+}
 
 Matrix6 BlockTridiagonalSchur::diagonal_block(int i) const {
   // S_ii = W_{i+1} + B_i Du_i B_i^T + A_i W_i A_i^T, eq. (5.5); upper triangle only.
@@ -393,6 +431,7 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
 
 bool BlockTridiagonalSchur::factor(int first) {
   if (first < 0) first = 0;
+  factored_ = first;
   // Rows before `first` keep their factor, and so the first coupled row if it is among them.
   if (first == 0 || !coupled_[static_cast<std::size_t>(first - 1)]) first_coupled_ = n_;
   for (int i = first; i < n_; ++i) {
@@ -401,7 +440,9 @@ bool BlockTridiagonalSchur::factor(int first) {
     const bool coupled_before = i > 0 && coupled_[ui - 1];
     coupled_[ui] = coupled_before || rotated(stage(i)).zxy != 0.0;
     if (coupled_[ui] && !coupled_before) first_coupled_ = i;
+    if (coupled_[ui] && ui >= coupled_rows_.size()) return false;  // reserved without them
     if (!(coupled_[ui] ? factor_coupled(i) : factor_decoupled(i))) return false;
+    factored_ = i + 1;
   }
   return true;
 }

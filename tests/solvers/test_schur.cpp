@@ -3,6 +3,7 @@
 // partial refactorisation after one sample's weights change (the update / downdate).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <string>
 
@@ -422,6 +423,111 @@ TEST(Schur, ReportsIndefinite) {
   s.stage(3).d_state.setZero();
   s.stage(2).d_jerk.setZero();
   EXPECT_FALSE(s.factor());
+}
+
+}  // namespace
+}  // namespace zmpc
+
+namespace zmpc {
+namespace {
+
+// Equal bits of two factors, through their solves of one right-hand side and their dense L.
+void expect_same_bits(const BlockTridiagonalSchur& a, const BlockTridiagonalSchur& b,
+                      std::mt19937_64& rng, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  const int n = a.size();
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Matrix6X x(6, n);
+  for (int i = 0; i < x.size(); ++i) x.data()[i] = u(rng);
+  Matrix6X y = x;
+  a.solve(x);
+  b.solve(y);
+  EXPECT_EQ(std::memcmp(x.data(), y.data(), sizeof(double) * static_cast<std::size_t>(x.size())), 0)
+      << what;
+  const Eigen::MatrixXd la = a.dense_factor(), lb = b.dense_factor();
+  EXPECT_EQ(std::memcmp(la.data(), lb.data(), sizeof(double) * static_cast<std::size_t>(la.size())),
+            0)
+      << what;
+}
+
+// factor_as keeps its factor across calls and refactors from the first changed stage: after
+// every kind of change (a weight, a sample length, an angle that couples the rows, N growing
+// and shrinking, nothing) it must hold the bits of a fresh factor of the same stages.
+TEST(Schur, FactorAsRefactorsFromTheFirstChangeWithTheBitsOfAFreshFactor) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int cap = 40;
+  BlockTridiagonalSchur source, kept;
+  source.reserve(cap);
+  kept.reserve(cap);
+  randomise(source, 30, rng, 0.0);
+  for (int i = 0; i < 30; ++i) source.stage(i).cos_theta = 1.0, source.stage(i).sin_theta = 0.0;
+  ASSERT_TRUE(kept.factor_as(source));
+  for (int change = 0; change < 28; ++change) {
+    int n = source.size();
+    const int j = static_cast<int>(u(rng) * n);
+    SchurStage& st = source.stage(j);
+    switch (change % 7) {
+      case 0: st.d_state(0) = st.d_state(0) == 0.0 ? 1.0 / 2000.0 : 0.0; break;
+      case 1: st.dynamics = SampleDynamics::make(0.01 + 0.05 * u(rng), 0.08, 0.08); break;
+      case 2: st.cos_theta = std::cos(0.4), st.sin_theta = std::sin(0.4), st.d_state(3) = 0.0; break;
+      case 3: {  // N grows: the new stages from a random source
+        BlockTridiagonalSchur more;
+        randomise(more, cap, rng, 0.2);
+        const int grown = std::min(cap, n + 1 + static_cast<int>(u(rng) * 5));
+        source.set_size(grown);
+        for (int i = n; i < grown; ++i) source.stage(i) = more.stage(i);
+        n = grown;
+        break;
+      }
+      case 4: source.set_size(std::max(1, n - 1 - static_cast<int>(u(rng) * 5))); break;
+      case 5: {  // N shrinks, its last stage changes (that row is factored without K, Q),
+                 // and N grows back over the same stages: that row must be refactored
+        const int shorter = std::max(1, n - 3);
+        source.set_size(shorter);
+        source.stage(shorter - 1).d_jerk *= 2.0;
+        ASSERT_TRUE(kept.factor_as(source));
+        source.set_size(n);
+        break;
+      }
+      default: break;  // nothing changed: nothing to refactor
+    }
+    const std::string what = "change " + std::to_string(change) + " at " + std::to_string(j);
+    ASSERT_TRUE(kept.factor_as(source)) << what;
+    BlockTridiagonalSchur fresh;
+    fresh.reserve(cap);
+    fresh.set_size(source.size());
+    for (int i = 0; i < source.size(); ++i) fresh.stage(i) = source.stage(i);
+    ASSERT_TRUE(fresh.factor()) << what;
+    expect_same_bits(kept, fresh, rng, what);
+  }
+}
+
+// copy_rows then factor(count): the rows before a change from another factor of the same
+// stages, the rest refactored, equal to a fresh factor bit for bit (decoupled and coupled
+// rows on either side of count).
+TEST(Schur, CopiedRowsCompletedByFactorEqualAFreshFactor) {
+  std::mt19937_64 rng(78);
+  for (const int first_coupled : {30, 12, 0}) {
+    BlockTridiagonalSchur kept, other, target, fresh;
+    make_coupled(kept, 30, first_coupled, rng, false);
+    ASSERT_TRUE(kept.factor());
+    make_coupled(other, 30, 5, rng, false);
+    target.reserve(30), fresh.reserve(30);
+    target.set_size(30), fresh.set_size(30);
+    for (const int count : {0, 1, 11, 12, 13, 29}) {
+      ASSERT_TRUE(target.factor_as(other));  // other bits in every row before the copy
+      for (int i = 0; i < 30; ++i) target.stage(i) = fresh.stage(i) = kept.stage(i);
+      target.stage(count).d_state(0) = fresh.stage(count).d_state(0) = 0.0;  // the change
+      target.stage(count).d_state(3) = fresh.stage(count).d_state(3) = 1.0 / 300.0;
+      target.copy_rows(kept, count);
+      ASSERT_TRUE(target.factor(count));
+      ASSERT_TRUE(fresh.factor());
+      expect_same_bits(target, fresh, rng,
+                       "coupled from " + std::to_string(first_coupled) + ", count " +
+                           std::to_string(count));
+    }
+  }
 }
 
 }  // namespace

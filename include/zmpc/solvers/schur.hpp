@@ -35,8 +35,9 @@ struct SchurStage {
 
 class BlockTridiagonalSchur {
  public:
-  /// Allocates for up to max_blocks block rows.
-  void reserve(int max_blocks);
+  /// Allocates for up to max_blocks block rows; without coupled_rows, for decoupled rows only
+  /// (factor() then reports a coupled row as a failure).
+  void reserve(int max_blocks, bool coupled_rows = true);
   /// Sets N (<= the reserved size); does not allocate.
   void set_size(int n);
   int size() const { return n_; }
@@ -48,6 +49,15 @@ class BlockTridiagonalSchur {
   /// weights affects block rows j and j+1, so refactor from j. Returns false if S is not
   /// numerically positive definite.
   bool factor(int first = 0);
+  /// Makes this the factor of `source`'s stages (and N), refactoring only from the block row
+  /// that the first changed stage affects: row i reads stages i-1..i+1, so a change in stage j
+  /// refactors from row j-1. Stages compare by their bits against those of this object's last
+  /// factor, which is kept across calls (a cache: the same inputs give the same bits).
+  /// Returns false as factor() does.
+  bool factor_as(const BlockTridiagonalSchur& source);
+  /// Takes block rows [0, count) of `other`'s factor, of the same N and the same stages
+  /// there; factor(count) then completes this one. Does not allocate.
+  void copy_rows(const BlockTridiagonalSchur& other, int count);
   /// Solves S x = b in place, b holding one 6-vector per block row (6 x N).
   void solve(Eigen::Ref<Matrix6X> b) const;
 
@@ -89,6 +99,8 @@ class BlockTridiagonalSchur {
   /// Q_i of block row i - 1 as a full 6x6 (tests only).
   Matrix6 q_block(int i) const;
   int n_ = 0;
+  /// Block rows [0, factored_) hold the factor of the stored stages (factor_as).
+  int factored_ = 0;
   /// First coupled block row (N if none): coupling, once there, stays (eq. 5.4).
   int first_coupled_ = 0;
   std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> stages_;

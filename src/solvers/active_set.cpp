@@ -128,7 +128,7 @@ struct ActiveSetSolver::Workspace {
     working.state.reserve(2 * static_cast<std::size_t>(cap));
     working.footstep_state.reserve(2 * static_cast<std::size_t>(footsteps));
     schur.reserve(cap);
-    free_schur.reserve(cap, false);
+    if (s.keep_empty_set_factor) free_schur.reserve(cap, false);
     solution.resize(cap, footsteps);
     shift.resize(2, footsteps), shift_next.resize(2, footsteps);
     shift_lower.resize(2, footsteps), shift_upper.resize(2, footsteps);
@@ -662,7 +662,7 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   bool first_round = true;    // of the guess (eq. 6.3)
   bool first_removal = true;  // of the multiplier check (Sec. 6, step 2.5)
   int dirty = 0;  // first block row whose factor is out of date
-  bool from_empty = true;  // no ZMP bound in the working set
+  bool from_empty = settings.keep_empty_set_factor;  // and no ZMP bound in the working set
   for (int k = 1; k <= n; ++k) {
     set_stage_weights(k);
     from_empty &= working.at(k, 0) == BoundState::free && working.at(k, 1) == BoundState::free;

@@ -468,6 +468,9 @@ TEST(ActiveSet, FactorKeptAcrossSolvesGivesTheBitsOfAFreshSolver) {
   sequence.emplace_back("base after footsteps", base);
 
   ActiveSetSolver kept(60, {}, 2);
+  ActiveSetSettings refactoring;
+  refactoring.keep_empty_set_factor = false;
+  ActiveSetSolver unkept(60, refactoring, 2);  // the setting off: every solve factors
   for (const auto& [what, problem] : sequence) {
     if (what == "N = 60 again") {  // a hot start and a bad problem in between
       ActiveSet guess = kept.active_set();
@@ -489,6 +492,10 @@ TEST(ActiveSet, FactorKeptAcrossSolvesGivesTheBitsOfAFreshSolver) {
     EXPECT_EQ(a.bound_multiplier, b.bound_multiplier) << what;
     EXPECT_EQ(a.footstep_shift, b.footstep_shift) << what;
     EXPECT_EQ(kept.info().objective, fresh.info().objective) << what;
+    ASSERT_EQ(unkept.solve(problem), SolveStatus::solved) << what;
+    EXPECT_EQ(unkept.info().iterations, fresh.info().iterations) << what;
+    EXPECT_EQ(unkept.solution().state, b.state) << what;
+    EXPECT_EQ(unkept.solution().bound_multiplier, b.bound_multiplier) << what;
   }
 }
 

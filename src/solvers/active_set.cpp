@@ -669,8 +669,11 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   }
   for (int iter = 0; iter < settings.max_iterations; ++iter) {
     info.iterations = iter + 1;
-    // A failure of the kept factor is left to schur: the same matrix, its own verdict.
-    if (iter == 0 && from_empty && free_schur.factor_as(schur)) {
+    // The kept factor, unless more than half of it would be refactored for stages that changed
+    // since the last solve (a walk changing its heights or sample lengths would pay a copy for
+    // nothing); a failure is left to schur: the same matrix, its own verdict.
+    if (iter == 0 && from_empty &&
+        free_schur.factor_as(schur, n / 2) == BlockTridiagonalSchur::Kept::ready) {
       factored = &free_schur;
     } else {
       if (factored == &free_schur) schur.copy_rows(free_schur, dirty);  // dirty = 0: none

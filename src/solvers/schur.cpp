@@ -59,21 +59,28 @@ void BlockTridiagonalSchur::set_size(int n) {
 // layout has no padding, so equal bytes are equal inputs.
 static_assert(sizeof(SchurStage) == 14 * sizeof(double), "SchurStage must have no padding");
 
-bool BlockTridiagonalSchur::factor_as(const BlockTridiagonalSchur& source) {
+BlockTridiagonalSchur::Kept BlockTridiagonalSchur::factor_as(const BlockTridiagonalSchur& source,
+                                                             int max_rows) {
   const int n = source.size();
   set_size(n);
   const std::size_t bytes = sizeof(SchurStage);
   int first = factored_;
+  bool changed = false;
   if (std::memcmp(stages_.data(), source.stages_.data(), static_cast<std::size_t>(n) * bytes)) {
     int j = 0;
     while (std::memcmp(&stages_[static_cast<std::size_t>(j)],
                        &source.stages_[static_cast<std::size_t>(j)], bytes) == 0)
       ++j;
     first = std::min(first, std::max(j - 1, 0));
+    changed = true;
   }
-  if (first >= n) return true;
+  if (first >= n) return Kept::ready;
   std::copy(source.stages_.begin() + first, source.stages_.begin() + n, stages_.begin() + first);
-  return factor(first);
+  if (changed && n - first > max_rows) {
+    factored_ = first;
+    return Kept::stages_only;
+  }
+  return factor(first) ? Kept::ready : Kept::failed;
 }
 
 void BlockTridiagonalSchur::copy_rows(const BlockTridiagonalSchur& other, int count) {

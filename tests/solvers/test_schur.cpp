@@ -462,7 +462,7 @@ TEST(Schur, FactorAsRefactorsFromTheFirstChangeWithTheBitsOfAFreshFactor) {
   kept.reserve(cap);
   randomise(source, 30, rng, 0.0);
   for (int i = 0; i < 30; ++i) source.stage(i).cos_theta = 1.0, source.stage(i).sin_theta = 0.0;
-  ASSERT_TRUE(kept.factor_as(source));
+  ASSERT_EQ(kept.factor_as(source, cap), BlockTridiagonalSchur::Kept::ready);
   for (int change = 0; change < 28; ++change) {
     int n = source.size();
     const int j = static_cast<int>(u(rng) * n);
@@ -486,14 +486,14 @@ TEST(Schur, FactorAsRefactorsFromTheFirstChangeWithTheBitsOfAFreshFactor) {
         const int shorter = std::max(1, n - 3);
         source.set_size(shorter);
         source.stage(shorter - 1).d_jerk *= 2.0;
-        ASSERT_TRUE(kept.factor_as(source));
+        ASSERT_EQ(kept.factor_as(source, cap), BlockTridiagonalSchur::Kept::ready);
         source.set_size(n);
         break;
       }
       default: break;  // nothing changed: nothing to refactor
     }
     const std::string what = "change " + std::to_string(change) + " at " + std::to_string(j);
-    ASSERT_TRUE(kept.factor_as(source)) << what;
+    ASSERT_EQ(kept.factor_as(source, cap), BlockTridiagonalSchur::Kept::ready) << what;
     BlockTridiagonalSchur fresh;
     fresh.reserve(cap);
     fresh.set_size(source.size());
@@ -501,6 +501,41 @@ TEST(Schur, FactorAsRefactorsFromTheFirstChangeWithTheBitsOfAFreshFactor) {
     ASSERT_TRUE(fresh.factor()) << what;
     expect_same_bits(kept, fresh, rng, what);
   }
+}
+
+// With a limit on the rows to refactor: a change that needs more only takes the stages
+// (stages_only), and the next call with the same stages refactors whatever that left; a change
+// within the limit is refactored at once. Every ready factor has the bits of a fresh one.
+TEST(Schur, FactorAsTakesOnlyTheStagesOfALargeChange) {
+  std::mt19937_64 rng(79);
+  const int n = 40;
+  BlockTridiagonalSchur source, kept;
+  randomise(source, n, rng, 0.0);
+  for (int i = 0; i < n; ++i) source.stage(i).cos_theta = 1.0, source.stage(i).sin_theta = 0.0;
+  kept.reserve(n);
+  using Kept = BlockTridiagonalSchur::Kept;
+  ASSERT_EQ(kept.factor_as(source, n), Kept::ready);
+  const auto fresh_of = [&] {
+    BlockTridiagonalSchur fresh;
+    fresh.reserve(n);
+    fresh.set_size(n);
+    for (int i = 0; i < n; ++i) fresh.stage(i) = source.stage(i);
+    EXPECT_TRUE(fresh.factor());
+    return fresh;
+  };
+  source.stage(5).d_jerk *= 3.0;                        // rows 4.. : more than 20
+  EXPECT_EQ(kept.factor_as(source, n / 2), Kept::stages_only);
+  EXPECT_EQ(kept.factor_as(source, n / 2), Kept::ready);  // the same stages: refactored now
+  expect_same_bits(kept, fresh_of(), rng, "after stages_only");
+  source.stage(30).d_jerk *= 3.0;                       // rows 29.. : within the limit
+  EXPECT_EQ(kept.factor_as(source, n / 2), Kept::ready);
+  expect_same_bits(kept, fresh_of(), rng, "a small change");
+  source.stage(2).d_jerk *= 3.0;                        // large again, then a second change
+  EXPECT_EQ(kept.factor_as(source, n / 2), Kept::stages_only);
+  source.stage(35).d_jerk *= 3.0;                       // changed again: still only stages,
+  EXPECT_EQ(kept.factor_as(source, n / 2), Kept::stages_only);  // rows 1.. still stale
+  EXPECT_EQ(kept.factor_as(source, n / 2), Kept::ready);
+  expect_same_bits(kept, fresh_of(), rng, "after two changes");
 }
 
 // copy_rows then factor(count): the rows before a change from another factor of the same
@@ -516,7 +551,8 @@ TEST(Schur, CopiedRowsCompletedByFactorEqualAFreshFactor) {
     target.reserve(30), fresh.reserve(30);
     target.set_size(30), fresh.set_size(30);
     for (const int count : {0, 1, 11, 12, 13, 29}) {
-      ASSERT_TRUE(target.factor_as(other));  // other bits in every row before the copy
+      // other bits in every row before the copy
+      ASSERT_EQ(target.factor_as(other, 30), BlockTridiagonalSchur::Kept::ready);
       for (int i = 0; i < 30; ++i) target.stage(i) = fresh.stage(i) = kept.stage(i);
       target.stage(count).d_state(0) = fresh.stage(count).d_state(0) = 0.0;  // the change
       target.stage(count).d_state(3) = fresh.stage(count).d_state(3) = 1.0 / 300.0;

@@ -49,12 +49,15 @@ class BlockTridiagonalSchur {
   /// weights affects block rows j and j+1, so refactor from j. Returns false if S is not
   /// numerically positive definite.
   bool factor(int first = 0);
+  /// What factor_as did: made the factor, or only took the stages, or failed as factor().
+  enum class Kept { ready, stages_only, failed };
   /// Makes this the factor of `source`'s stages (and N), refactoring only from the block row
   /// that the first changed stage affects: row i reads stages i-1..i+1, so a change in stage j
   /// refactors from row j-1. Stages compare by their bits against those of this object's last
-  /// factor, which is kept across calls (a cache: the same inputs give the same bits).
-  /// Returns false as factor() does.
-  bool factor_as(const BlockTridiagonalSchur& source);
+  /// call, which are kept (a cache: the same inputs give the same bits). When they changed and
+  /// more than max_rows rows would be refactored, it only takes the stages (stages_only): its
+  /// rows are refactored by the next call that finds the stages unchanged.
+  Kept factor_as(const BlockTridiagonalSchur& source, int max_rows);
   /// Takes block rows [0, count) of `other`'s factor, of the same N and the same stages
   /// there; factor(count) then completes this one. Does not allocate.
   void copy_rows(const BlockTridiagonalSchur& other, int count);

@@ -245,7 +245,7 @@ def test_statuses_and_settings_carry_the_cpp_names():
                  "guess_violation_peaks", "keep_empty_set_factor", "check_kkt", "kkt_tolerance",
                  "regularization"]:
         assert hasattr(s, name), name
-    assert s.guess_violation_peaks is True and s.keep_empty_set_factor is False
+    assert s.guess_violation_peaks is True and s.keep_empty_set_factor is True
     assert s.mode == zmpc.ActiveSetSettings.Mode.exact and s.max_iterations == 1000
     d = zmpc.DenseSettings(refinement_steps=0)
     assert d.refinement_steps == 0 and d.max_iterations == 10000

@@ -676,7 +676,7 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
         free_schur.factor_as(schur, n / 2) == BlockTridiagonalSchur::Kept::ready) {
       factored = &free_schur;
     } else {
-      if (factored == &free_schur) schur.copy_rows(free_schur, dirty);  // dirty = 0: none
+      if (factored == &free_schur) schur.share_rows(free_schur, dirty);  // dirty = 0: none
       factored = &schur;
       if (!schur.factor(dirty)) {
         info.message = "the Schur complement lost positive definiteness";

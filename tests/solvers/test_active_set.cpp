@@ -467,10 +467,10 @@ TEST(ActiveSet, FactorKeptAcrossSolvesGivesTheBitsOfAFreshSolver) {
   sequence.emplace_back("footsteps", test::with_random_footsteps(base, 901, 2));
   sequence.emplace_back("base after footsteps", base);
 
-  ActiveSetSettings keeping;
-  keeping.keep_empty_set_factor = true;
-  ActiveSetSolver kept(60, keeping, 2);
-  ActiveSetSolver unkept(60, {}, 2);  // the default, off: every solve factors
+  ActiveSetSolver kept(60, {}, 2);
+  ActiveSetSettings refactoring;
+  refactoring.keep_empty_set_factor = false;
+  ActiveSetSolver unkept(60, refactoring, 2);  // the setting off: every solve factors
   for (const auto& [what, problem] : sequence) {
     if (what == "N = 60 again") {  // a hot start and a bad problem in between
       ActiveSet guess = kept.active_set();

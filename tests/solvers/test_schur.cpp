@@ -538,10 +538,10 @@ TEST(Schur, FactorAsTakesOnlyTheStagesOfALargeChange) {
   expect_same_bits(kept, fresh_of(), rng, "after two changes");
 }
 
-// copy_rows then factor(count): the rows before a change from another factor of the same
-// stages, the rest refactored, equal to a fresh factor bit for bit (decoupled and coupled
-// rows on either side of count).
-TEST(Schur, CopiedRowsCompletedByFactorEqualAFreshFactor) {
+// share_rows then factor(count): the rows before a change read from another factor of the
+// same stages, the rest refactored, equal to a fresh factor bit for bit (decoupled and coupled
+// rows on either side of count); a later factor from row 0 reads none of them any more.
+TEST(Schur, SharedRowsCompletedByFactorEqualAFreshFactor) {
   std::mt19937_64 rng(78);
   for (const int first_coupled : {30, 12, 0}) {
     BlockTridiagonalSchur kept, other, target, fresh;
@@ -556,12 +556,17 @@ TEST(Schur, CopiedRowsCompletedByFactorEqualAFreshFactor) {
       for (int i = 0; i < 30; ++i) target.stage(i) = fresh.stage(i) = kept.stage(i);
       target.stage(count).d_state(0) = fresh.stage(count).d_state(0) = 0.0;  // the change
       target.stage(count).d_state(3) = fresh.stage(count).d_state(3) = 1.0 / 300.0;
-      target.copy_rows(kept, count);
+      target.share_rows(kept, count);
       ASSERT_TRUE(target.factor(count));
       ASSERT_TRUE(fresh.factor());
-      expect_same_bits(target, fresh, rng,
-                       "coupled from " + std::to_string(first_coupled) + ", count " +
-                           std::to_string(count));
+      const std::string what =
+          "coupled from " + std::to_string(first_coupled) + ", count " + std::to_string(count);
+      expect_same_bits(target, fresh, rng, what);
+      BlockTridiagonalSchur saved = kept;  // then kept changes: target must not see it
+      ASSERT_TRUE(target.factor());
+      ASSERT_EQ(kept.factor_as(other, 30), BlockTridiagonalSchur::Kept::ready);
+      expect_same_bits(target, fresh, rng, what + ", refactored from 0");
+      kept = saved;
     }
   }
 }

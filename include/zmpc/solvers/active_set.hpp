@@ -49,10 +49,8 @@ struct ActiveSetSettings {
   /// samples' dynamics, angles and the weights only: docs/formulation.md Sec. 5.3), so that a
   /// solve starting from the empty set (cold, the paper's mode) does not factor for its first
   /// EQP when they repeat. The same results, bit for bit; about 0.6 KiB more per sample of
-  /// capacity. Off by default: it pays only while the caches stay warm between solves (cold
-  /// starts 10-15% faster on a uniform grid then), and costs 2-11% when heights or sample
-  /// lengths move with the clock, or when other work runs between solves.
-  bool keep_empty_set_factor = false;
+  /// capacity. false: every solve factors, and that memory is not allocated.
+  bool keep_empty_set_factor = true;
   double kkt_tolerance = 1e-9;
   /// When w_acceleration is 0 the Hessian is singular; as in Sec. V-C the solver then
   /// minimises f + (eps/2) sum |cddot_k|^2 with eps = regularization * min(w_zmp,

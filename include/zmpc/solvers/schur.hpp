@@ -59,8 +59,10 @@ class BlockTridiagonalSchur {
   /// rows are refactored by the next call that finds the stages unchanged.
   Kept factor_as(const BlockTridiagonalSchur& source, int max_rows);
   /// Takes block rows [0, count) of `other`'s factor, of the same N and the same stages
-  /// there; factor(count) then completes this one. Does not allocate.
-  void copy_rows(const BlockTridiagonalSchur& other, int count);
+  /// there, reading its decoupled rows in place (not copied: `other` must stay unchanged
+  /// while this factor is used, until factor() from a row before count or set_size());
+  /// factor(count) then completes this one. Does not allocate.
+  void share_rows(const BlockTridiagonalSchur& other, int count);
   /// Solves S x = b in place, b holding one 6-vector per block row (6 x N).
   void solve(Eigen::Ref<Matrix6X> b) const;
 
@@ -97,6 +99,10 @@ class BlockTridiagonalSchur {
     Pair kc[18], kr[18];
     double q_next[21];  ///< Q_{i+1} = G_{i+1} M_i^-1 G_{i+1}^T, upper triangle row by row
   };
+  /// Decoupled block row i: the first shared_ are those of *shared_from_ (share_rows).
+  const DecoupledRow& decoupled_row(std::size_t i) const {
+    return i < shared_ ? shared_from_->rows_[i] : rows_[i];
+  }
   bool factor_decoupled(int i);
   bool factor_coupled(int i);
   /// Q_i of block row i - 1 as a full 6x6 (tests only).
@@ -104,6 +110,8 @@ class BlockTridiagonalSchur {
   int n_ = 0;
   /// Block rows [0, factored_) hold the factor of the stored stages (factor_as).
   int factored_ = 0;
+  const BlockTridiagonalSchur* shared_from_ = nullptr;
+  std::size_t shared_ = 0;  ///< decoupled rows read from *shared_from_
   /// First coupled block row (N if none): coupling, once there, stays (eq. 5.4).
   int first_coupled_ = 0;
   std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> stages_;

@@ -123,8 +123,7 @@ void add_bench_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--solvers", options->bench.solvers,
                   "solvers to run, comma separated, of " + bench::solver_names() +
-                      " (default: all but as-cold-one-by-one, as-cold-refactor, as-hot-unchecked, "
-                      "ip-paper)")
+                      " (default: all but as-cold-one-by-one, as-hot-unchecked, ip-paper)")
       ->delimiter(',');
   cmd->add_option("--steps", options->bench.steps, "steps of the walk (default 10, 3 with --quick)")
       ->check(CLI::Range(1, 1000));

@@ -218,9 +218,6 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
       .def_property("guess_violation_peaks", field_get(&ActiveSetSettings::guess_violation_peaks),
                     field_set(&ActiveSetSettings::guess_violation_peaks,
                               "ActiveSetSettings.guess_violation_peaks"))
-      .def_property("keep_empty_set_factor", field_get(&ActiveSetSettings::keep_empty_set_factor),
-                    field_set(&ActiveSetSettings::keep_empty_set_factor,
-                              "ActiveSetSettings.keep_empty_set_factor"))
       .def_property("check_kkt", field_get(&ActiveSetSettings::check_kkt),
                     field_set(&ActiveSetSettings::check_kkt, "ActiveSetSettings.check_kkt"))
       .def_property("kkt_tolerance", field_get(&ActiveSetSettings::kkt_tolerance),
@@ -233,8 +230,7 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"mode", "max_iterations", "multiplier_tolerance",
                                   "step_tolerance", "refinement_steps", "refinement_tolerance",
-                                  "accuracy_tolerance", "guess_violation_peaks",
-                                  "keep_empty_set_factor", "check_kkt",
+                                  "accuracy_tolerance", "guess_violation_peaks", "check_kkt",
                                   "kkt_tolerance", "regularization"});
       });
 

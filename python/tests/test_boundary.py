@@ -112,8 +112,6 @@ FIELD_CASES = [
      2 ** 40, ValueError),
     (lambda v: zmpc.ActiveSetSettings(check_kkt=v), "ActiveSetSettings.check_kkt", "yes",
      TypeError),
-    (lambda v: zmpc.ActiveSetSettings(keep_empty_set_factor=v),
-     "ActiveSetSettings.keep_empty_set_factor", 1, TypeError),
     (lambda v: zmpc.ActiveSetSettings(mode=v), "ActiveSetSettings.mode", "exact", TypeError),
     (lambda v: zmpc.DenseSettings(refinement_steps=v), "DenseSettings.refinement_steps", -2 ** 40,
      ValueError),

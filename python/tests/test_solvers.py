@@ -242,10 +242,9 @@ def test_statuses_and_settings_carry_the_cpp_names():
     s = zmpc.ActiveSetSettings()
     for name in ["mode", "max_iterations", "multiplier_tolerance", "step_tolerance",
                  "refinement_steps", "refinement_tolerance", "accuracy_tolerance",
-                 "guess_violation_peaks", "keep_empty_set_factor", "check_kkt", "kkt_tolerance",
-                 "regularization"]:
+                 "guess_violation_peaks", "check_kkt", "kkt_tolerance", "regularization"]:
         assert hasattr(s, name), name
-    assert s.guess_violation_peaks is True and s.keep_empty_set_factor is True
+    assert s.guess_violation_peaks is True
     assert s.mode == zmpc.ActiveSetSettings.Mode.exact and s.max_iterations == 1000
     d = zmpc.DenseSettings(refinement_steps=0)
     assert d.refinement_steps == 0 and d.max_iterations == 10000

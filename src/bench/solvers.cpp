@@ -94,11 +94,6 @@ ActiveSetSettings unchecked(ActiveSetSettings s) {
   return s;
 }
 
-ActiveSetSettings refactoring(ActiveSetSettings s) {
-  s.keep_empty_set_factor = false;
-  return s;
-}
-
 ActiveSetSettings one_by_one(ActiveSetSettings s) {
   s.guess_violation_peaks = false;
   return s;
@@ -122,10 +117,6 @@ const std::vector<SolverSpec>& solver_table() {
       {"as-hot-unchecked", "as-hot without the KKT self-check of its result (check_kkt off)",
        Accuracy::exact, false, maker<HotActiveSet>(unchecked(ActiveSetSettings::exact())),
        false},
-      // The price of refactoring for the first EQP (keep_empty_set_factor off), side by side.
-      {"as-cold-refactor", "as-cold factoring S for its first EQP too (keep_empty_set_factor off)",
-       Accuracy::exact, false,
-       maker<Cold<ActiveSetSolver>>(refactoring(ActiveSetSettings::exact())), false},
       {"as-paper", "the paper's Algorithm 1 (approximate: adds only), cold start",
        Accuracy::approximate, false,
        maker<Cold<ActiveSetSolver>>(ActiveSetSettings::paper_approximate())},

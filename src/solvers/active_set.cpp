@@ -108,14 +108,6 @@ struct ActiveSetSolver::Workspace {
   ReducedVector reduced_rhs;
 
   BlockTridiagonalSchur schur;
-  // S of the empty working set (every D = d_free) depends on the stages' dynamics, rotations
-  // and weights alone, which a walk repeats from one control step to the next: its factor is
-  // kept across solves and refactored from the first stage that changed (factor_as). A solve
-  // that starts from the empty set takes its first EQP from it, bit for bit what factoring
-  // schur would give; the next factor of schur copies the rows before the first change
-  // (docs/formulation.md Sec. 5.3). Its rows are never coupled: equal ZMP weights in D.
-  BlockTridiagonalSchur free_schur;
-  const BlockTridiagonalSchur* factored = &schur;  // the factor solve_eqp uses
   Solution solution;
   SolveInfo info;
   char message[256] = {};
@@ -128,7 +120,6 @@ struct ActiveSetSolver::Workspace {
     working.state.reserve(2 * static_cast<std::size_t>(cap));
     working.footstep_state.reserve(2 * static_cast<std::size_t>(footsteps));
     schur.reserve(cap);
-    if (s.keep_empty_set_factor) free_schur.reserve(cap, false);
     solution.resize(cap, footsteps);
     shift.resize(2, footsteps), shift_next.resize(2, footsteps);
     shift_lower.resize(2, footsteps), shift_upper.resize(2, footsteps);
@@ -367,7 +358,7 @@ double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eige
   start_from_y(homogeneous, c, uu);
   double defect = INFINITY;
   for (int pass = 0;; ++pass) {
-    factored->solve(rhs.leftCols(n));
+    schur.solve(rhs.leftCols(n));
     if (pass == 0) lam.leftCols(n) = rhs.leftCols(n);
     else lam.leftCols(n) += rhs.leftCols(n);
     const double previous = defect;
@@ -662,26 +653,12 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   bool first_round = true;    // of the guess (eq. 6.3)
   bool first_removal = true;  // of the multiplier check (Sec. 6, step 2.5)
   int dirty = 0;  // first block row whose factor is out of date
-  bool from_empty = settings.keep_empty_set_factor;  // and no ZMP bound in the working set
-  for (int k = 1; k <= n; ++k) {
-    set_stage_weights(k);
-    from_empty &= working.at(k, 0) == BoundState::free && working.at(k, 1) == BoundState::free;
-  }
+  for (int k = 1; k <= n; ++k) set_stage_weights(k);
   for (int iter = 0; iter < settings.max_iterations; ++iter) {
     info.iterations = iter + 1;
-    // The kept factor, unless more than half of it would be refactored for stages that changed
-    // since the last solve (a walk changing its heights or sample lengths would pay a copy for
-    // nothing); a failure is left to schur: the same matrix, its own verdict.
-    if (iter == 0 && from_empty &&
-        free_schur.factor_as(schur, n / 2) == BlockTridiagonalSchur::Kept::ready) {
-      factored = &free_schur;
-    } else {
-      if (factored == &free_schur) schur.share_rows(free_schur, dirty);  // dirty = 0: none
-      factored = &schur;
-      if (!schur.factor(dirty)) {
-        info.message = "the Schur complement lost positive definiteness";
-        return SolveStatus::numerical_failure;
-      }
+    if (!schur.factor(dirty)) {
+      info.message = "the Schur complement lost positive definiteness";
+      return SolveStatus::numerical_failure;
     }
     dirty = n;
     double defect = 0.0;

@@ -1,8 +1,6 @@
 #include "zmpc/solvers/schur.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include <Eigen/Cholesky>
 
@@ -41,61 +39,15 @@ void add_input(Matrix6& m, int o, const SampleDynamics& d, double du) {
 
 }  // namespace
 
-void BlockTridiagonalSchur::reserve(int max_blocks, bool coupled_rows) {
+void BlockTridiagonalSchur::reserve(int max_blocks) {
   const std::size_t n = static_cast<std::size_t>(max_blocks);
   stages_.resize(n);
   rows_.resize(n);
-  coupled_rows_.resize(coupled_rows ? n : 0);
+  coupled_rows_.resize(n);
   coupled_.assign(n, 0);
 }
 
-void BlockTridiagonalSchur::set_size(int n) {
-  // The last row has no K and Q: when N grows, the old last row is no longer complete.
-  if (n != n_) factored_ = std::max(0, std::min(factored_, n > n_ ? n_ - 1 : n));
-  if (n != n_) shared_ = 0;
-  n_ = n;
-}
-
-// Bits, not values: -0.0 and 0.0 differ (refactoring then is merely unneeded) and the
-// layout has no padding, so equal bytes are equal inputs.
-static_assert(sizeof(SchurStage) == 14 * sizeof(double), "SchurStage must have no padding");
-
-BlockTridiagonalSchur::Kept BlockTridiagonalSchur::factor_as(const BlockTridiagonalSchur& source,
-                                                             int max_rows) {
-  const int n = source.size();
-  set_size(n);
-  const std::size_t bytes = sizeof(SchurStage);
-  int first = factored_;
-  bool changed = false;
-  if (std::memcmp(stages_.data(), source.stages_.data(), static_cast<std::size_t>(n) * bytes)) {
-    int j = 0;
-    while (std::memcmp(&stages_[static_cast<std::size_t>(j)],
-                       &source.stages_[static_cast<std::size_t>(j)], bytes) == 0)
-      ++j;
-    first = std::min(first, std::max(j - 1, 0));
-    changed = true;
-  }
-  if (first >= n) return Kept::ready;
-  std::copy(source.stages_.begin() + first, source.stages_.begin() + n, stages_.begin() + first);
-  if (changed && n - first > max_rows) {
-    factored_ = first;
-    return Kept::stages_only;
-  }
-  return factor(first) ? Kept::ready : Kept::failed;
-}
-
-void BlockTridiagonalSchur::share_rows(const BlockTridiagonalSchur& other, int count) {
-  const std::size_t c = static_cast<std::size_t>(count);
-  std::copy_n(other.coupled_.begin(), c, coupled_.begin());
-  // Coupled rows from the first coupled one on are copied (none in a factor reserved
-  // without them); the decoupled ones are read in place.
-  for (std::size_t i = static_cast<std::size_t>(std::min(other.first_coupled_, count)); i < c; ++i)
-    coupled_rows_[i] = other.coupled_rows_[i];
-  first_coupled_ = other.first_coupled_;
-  shared_from_ = &other;
-  shared_ = c;
-  factored_ = count;
-}
+void BlockTridiagonalSchur::set_size(int n) { n_ = n; }
 
 Matrix6 BlockTridiagonalSchur::diagonal_block(int i) const {
   // S_ii = W_{i+1} + B_i Du_i B_i^T + A_i W_i A_i^T, eq. (5.5); upper triangle only.
@@ -207,7 +159,7 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
   Pair m00 = p + du * (b1 * b1), m01 = du * (b1 * b2), m02 = du * (b1 * T);
   Pair m11 = v + du * (b2 * b2), m12 = du * (b2 * T), m22 = a + du * (T * T);
   if (i > 0) {
-    const DecoupledRow& prev = decoupled_row(static_cast<std::size_t>(i - 1));
+    const DecoupledRow& prev = rows_[static_cast<std::size_t>(i - 1)];
     const Pair &pp = prev.w[0], &pv = prev.w[1], &pa = prev.w[2];
     const Pair* q = prev.q_next;
     m00 += pp + (T * T) * pv + (a13 * a13) * pa - q[0];
@@ -341,7 +293,7 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
         ZMPC_UNROLL
         for (int c = r; c < 6; ++c) m[r][c] -= q[up(r, c)];
     } else {
-      const Pair* q = decoupled_row(ui - 1).q_next;
+      const Pair* q = rows_[ui - 1].q_next;
       ZMPC_UNROLL
       for (int ax = 0; ax < 2; ++ax) {
         const int o = 3 * ax;
@@ -441,8 +393,6 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
 
 bool BlockTridiagonalSchur::factor(int first) {
   if (first < 0) first = 0;
-  factored_ = first;
-  shared_ = std::min(shared_, static_cast<std::size_t>(first));  // rows from first on: own
   // Rows before `first` keep their factor, and so the first coupled row if it is among them.
   if (first == 0 || !coupled_[static_cast<std::size_t>(first - 1)]) first_coupled_ = n_;
   for (int i = first; i < n_; ++i) {
@@ -451,9 +401,7 @@ bool BlockTridiagonalSchur::factor(int first) {
     const bool coupled_before = i > 0 && coupled_[ui - 1];
     coupled_[ui] = coupled_before || rotated(stage(i)).zxy != 0.0;
     if (coupled_[ui] && !coupled_before) first_coupled_ = i;
-    if (coupled_[ui] && ui >= coupled_rows_.size()) return false;  // reserved without them
     if (!(coupled_[ui] ? factor_coupled(i) : factor_decoupled(i))) return false;
-    factored_ = i + 1;
   }
   return true;
 }
@@ -468,13 +416,13 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     double* bi = b.col(i).data();
     Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
     if (i > 0) {
-      const Pair* k = decoupled_row(static_cast<std::size_t>(i - 1)).k;
+      const Pair* k = rows_[static_cast<std::size_t>(i - 1)].k;
       y0 -= k[0] * z0 + k[1] * z1 + k[2] * z2;
       y1 -= k[3] * z0 + k[4] * z1 + k[5] * z2;
       y2 -= k[6] * z0 + k[7] * z1 + k[8] * z2;
     }
     z0 = y0, z1 = y1, z2 = y2;
-    const Pair* mi = decoupled_row(static_cast<std::size_t>(i)).m_inv;
+    const Pair* mi = rows_[static_cast<std::size_t>(i)].m_inv;
     store_pair(bi, 0, mi[0] * y0 + mi[1] * y1 + mi[2] * y2);
     store_pair(bi, 1, mi[1] * y0 + mi[3] * y1 + mi[4] * y2);
     store_pair(bi, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
@@ -486,7 +434,7 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     double* bi = b.col(i).data();
     Pair z[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
     if (i > 0 && i == c) {  // K_{c,c-1} of the last decoupled row, per axis
-      const Pair* k = decoupled_row(ui - 1).k;
+      const Pair* k = rows_[ui - 1].k;
       const Pair y0 = k[0] * z0 + k[1] * z1 + k[2] * z2;
       const Pair y1 = k[3] * z0 + k[4] * z1 + k[5] * z2;
       const Pair y2 = k[6] * z0 + k[7] * z1 + k[8] * z2;
@@ -533,7 +481,7 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     double* bi = b.col(i).data();
     Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
     if (i + 1 < n_) {
-      const Pair* k = decoupled_row(static_cast<std::size_t>(i)).k;
+      const Pair* k = rows_[static_cast<std::size_t>(i)].k;
       y0 -= k[0] * x0 + k[3] * x1 + k[6] * x2;
       y1 -= k[1] * x0 + k[4] * x1 + k[7] * x2;
       y2 -= k[2] * x0 + k[5] * x1 + k[8] * x2;
@@ -552,7 +500,7 @@ Matrix6 BlockTridiagonalSchur::q_block(int i) const {
       for (int c = r; c < 6; ++c) q(r, c) = q(c, r) = coupled_rows_[up_row].q_next[up(r, c)];
     return q;
   }
-  const Pair* p = decoupled_row(up_row).q_next;
+  const Pair* p = rows_[up_row].q_next;
   for (int ax = 0; ax < 2; ++ax) {
     const int o = 3 * ax;
     const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
@@ -591,7 +539,7 @@ Eigen::MatrixXd BlockTridiagonalSchur::dense_factor() const {
       }
       continue;
     }
-    const DecoupledRow& row = decoupled_row(ui);
+    const DecoupledRow& row = rows_[ui];
     for (int ax = 0; ax < 2; ++ax) {
       const Pair* m = row.m;
       Matrix3 mm;

@@ -371,8 +371,7 @@ void parse_weights(const Field& f, Weights& w) {
 
 void parse_solver(const Field& f, SolverChoice& solver) {
   Map m(f, {"name", "mode", "max_iterations", "multiplier_tolerance", "step_tolerance",
-            "regularization", "guess_violation_peaks", "keep_empty_set_factor", "check_kkt",
-            "hot_start"});
+            "regularization", "guess_violation_peaks", "check_kkt", "hot_start"});
   if (auto v = m.get("name")) solver.name = v->choice({"as"});
   ActiveSetSettings& s = solver.active_set;
   if (auto v = m.get("mode"))
@@ -385,7 +384,6 @@ void parse_solver(const Field& f, SolverChoice& solver) {
   if (auto v = m.get("step_tolerance")) s.step_tolerance = v->in_range(0.0, 1.0);
   if (auto v = m.get("regularization")) s.regularization = v->in_range(0.0, 1.0);
   if (auto v = m.get("guess_violation_peaks")) s.guess_violation_peaks = v->boolean();
-  if (auto v = m.get("keep_empty_set_factor")) s.keep_empty_set_factor = v->boolean();
   if (auto v = m.get("check_kkt")) s.check_kkt = v->boolean();
   if (auto v = m.get("hot_start")) solver.hot_start = v->boolean();
   try {

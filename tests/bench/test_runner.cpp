@@ -24,13 +24,12 @@ std::vector<const SolverSpec*> all_solvers() {
 
 TEST(BenchSolvers, TableHasThePapersSolvers) {
   for (const char* name :
-       {"as-cold", "as-cold-one-by-one", "as-cold-refactor", "as-hot", "as-hot-unchecked",
-        "as-paper", "ip", "ip-paper", "dense"})
+       {"as-cold", "as-cold-one-by-one", "as-hot", "as-hot-unchecked", "as-paper", "ip",
+        "ip-paper", "dense"})
     EXPECT_EQ(find_solver(name).name, name);
   EXPECT_FALSE(find_solver("ip-paper").by_default);
   EXPECT_FALSE(find_solver("as-hot-unchecked").by_default);
   EXPECT_FALSE(find_solver("as-cold-one-by-one").by_default);
-  EXPECT_FALSE(find_solver("as-cold-refactor").by_default);
   EXPECT_TRUE(find_solver("ip").by_default);
   EXPECT_EQ(find_solver("as-paper").accuracy, Accuracy::approximate);
   EXPECT_TRUE(find_solver("dense").cubic);

@@ -2,9 +2,6 @@
 // from the problem, agreement with an independent dense reference, the paper's approximate
 // mode, hot start, limits and bad input.
 #include <cmath>
-#include <string>
-#include <utility>
-#include <vector>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -438,66 +435,6 @@ TEST(ActiveSet, DeterministicResults) {
   EXPECT_EQ(a.solution().state, b.solution().state);
 }
 
-
-// The solver keeps the factor of the empty working set across solves (free_schur, refactored
-// from the first stage that changed). One solver through a sequence of problems must give,
-// bit for bit, what a fresh solver gives for each: after the same problem, new bounds and
-// references only (nothing to refactor), one sample length, angles from one sample on, new
-// weights, N shorter and longer, footstep variables, a hot start and a bad problem in between.
-TEST(ActiveSet, FactorKeptAcrossSolvesGivesTheBitsOfAFreshSolver) {
-  test::RandomProblemOptions o;
-  o.samples = 60;
-  o.uniform_T = true, o.constant_h = true, o.rotate = false, o.outside = 0.3, o.push = 0.3;
-  const Problem base = test::random_problem(900, o);
-  std::vector<std::pair<std::string, Problem>> sequence;
-  sequence.emplace_back("base", base);
-  sequence.emplace_back("the same again", base);
-  Problem p = base;
-  for (PreviewSample& q : p.preview) q.zmp_ref.x() += 0.01, q.zmp_min.y() -= 0.005;
-  sequence.emplace_back("bounds and references", p);
-  p.preview[40].T = 0.025;
-  sequence.emplace_back("T at sample 41", p);
-  for (std::size_t k = 30; k < p.preview.size(); ++k) p.preview[k].theta = 0.3;
-  sequence.emplace_back("angles from sample 31", p);
-  p.weights.zmp = 1500.0;
-  sequence.emplace_back("weights", p);
-  p.preview.resize(45);
-  sequence.emplace_back("N = 45", p);
-  sequence.emplace_back("N = 60 again", base);
-  sequence.emplace_back("footsteps", test::with_random_footsteps(base, 901, 2));
-  sequence.emplace_back("base after footsteps", base);
-
-  ActiveSetSolver kept(60, {}, 2);
-  ActiveSetSettings refactoring;
-  refactoring.keep_empty_set_factor = false;
-  ActiveSetSolver unkept(60, refactoring, 2);  // the setting off: every solve factors
-  for (const auto& [what, problem] : sequence) {
-    if (what == "N = 60 again") {  // a hot start and a bad problem in between
-      ActiveSet guess = kept.active_set();
-      guess.shift(1, base.size());
-      ASSERT_EQ(kept.solve(base, guess), SolveStatus::solved);
-      Problem bad = base;
-      bad.preview[3].T = -1.0;
-      ASSERT_EQ(kept.solve(bad), SolveStatus::invalid_problem);
-    }
-    ActiveSetSolver fresh(60, {}, 2);
-    const SolveStatus status = kept.solve(problem);
-    ASSERT_EQ(status, fresh.solve(problem)) << what;
-    ASSERT_EQ(status, SolveStatus::solved) << what;
-    EXPECT_EQ(kept.info().iterations, fresh.info().iterations) << what;
-    const Solution &a = kept.solution(), &b = fresh.solution();
-    EXPECT_EQ(a.state, b.state) << what;  // exact: the same bits
-    EXPECT_EQ(a.jerk, b.jerk) << what;
-    EXPECT_EQ(a.dynamics_multiplier, b.dynamics_multiplier) << what;
-    EXPECT_EQ(a.bound_multiplier, b.bound_multiplier) << what;
-    EXPECT_EQ(a.footstep_shift, b.footstep_shift) << what;
-    EXPECT_EQ(kept.info().objective, fresh.info().objective) << what;
-    ASSERT_EQ(unkept.solve(problem), SolveStatus::solved) << what;
-    EXPECT_EQ(unkept.info().iterations, fresh.info().iterations) << what;
-    EXPECT_EQ(unkept.solution().state, b.state) << what;
-    EXPECT_EQ(unkept.solution().bound_multiplier, b.bound_multiplier) << what;
-  }
-}
 
 // ActiveSet::remap: sample k takes the state of sample from[k-1] + 1; -1 and backward
 // entries are free; the size follows the map; a remap by k + s equals shift(s).

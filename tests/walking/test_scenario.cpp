@@ -221,8 +221,7 @@ TEST(Scenario, HeightProfileAndSolver) {
                            "height:\n  interpolation: linear\n  knots:\n"
                            "    - {t: 1, z: 0.8}\n    - {t: 3, z: 0.7}\n"
                            "solver: {mode: approximate, max_iterations: 50, hot_start: false,\n"
-                           "         guess_violation_peaks: false, check_kkt: false,\n"
-                           "         keep_empty_set_factor: false}\n";
+                           "         guess_violation_peaks: false, check_kkt: false}\n";
   const Scenario s = parse_scenario(with, "walk.yaml");
   EXPECT_DOUBLE_EQ(s.height.at(0), 0.8);
   EXPECT_DOUBLE_EQ(s.height.at(2000000), 0.75);  // linear midpoint
@@ -232,11 +231,9 @@ TEST(Scenario, HeightProfileAndSolver) {
   EXPECT_FALSE(s.solver.hot_start);
   EXPECT_FALSE(s.solver.active_set.guess_violation_peaks);
   EXPECT_FALSE(s.solver.active_set.check_kkt);
-  EXPECT_FALSE(s.solver.active_set.keep_empty_set_factor);
   const Scenario defaults = parse_scenario(kBase, "walk.yaml");
   EXPECT_TRUE(defaults.solver.active_set.guess_violation_peaks);
   EXPECT_TRUE(defaults.solver.active_set.check_kkt);
-  EXPECT_TRUE(defaults.solver.active_set.keep_empty_set_factor);
   std::string bad = with;
   bad.replace(bad.find("{t: 3, z: 0.7}"), 14, "{t: 0.5, z: 0.7}");
   EXPECT_NE(error_of(bad).find("height.knots[1].t = 0.5: must be later than the previous"),

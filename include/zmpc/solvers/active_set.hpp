@@ -45,12 +45,6 @@ struct ActiveSetSettings {
   /// also frees the guess's bounds whose multipliers at that EQP have the wrong sign. The
   /// optimum is the same; a cold start on the paper's walk takes 2.1 iterations, not 5.1.
   bool guess_violation_peaks = true;
-  /// Keep the factor of S for the empty working set across solves (it depends on the
-  /// samples' dynamics, angles and the weights only: docs/formulation.md Sec. 5.3), so that a
-  /// solve starting from the empty set (cold, the paper's mode) does not factor for its first
-  /// EQP when they repeat. The same results, bit for bit; about 0.6 KiB more per sample of
-  /// capacity. false: every solve factors, and that memory is not allocated.
-  bool keep_empty_set_factor = true;
   double kkt_tolerance = 1e-9;
   /// When w_acceleration is 0 the Hessian is singular; as in Sec. V-C the solver then
   /// minimises f + (eps/2) sum |cddot_k|^2 with eps = regularization * min(w_zmp,

@@ -35,9 +35,8 @@ struct SchurStage {
 
 class BlockTridiagonalSchur {
  public:
-  /// Allocates for up to max_blocks block rows; without coupled_rows, for decoupled rows only
-  /// (factor() then reports a coupled row as a failure).
-  void reserve(int max_blocks, bool coupled_rows = true);
+  /// Allocates for up to max_blocks block rows.
+  void reserve(int max_blocks);
   /// Sets N (<= the reserved size); does not allocate.
   void set_size(int n);
   int size() const { return n_; }
@@ -49,20 +48,6 @@ class BlockTridiagonalSchur {
   /// weights affects block rows j and j+1, so refactor from j. Returns false if S is not
   /// numerically positive definite.
   bool factor(int first = 0);
-  /// What factor_as did: made the factor, or only took the stages, or failed as factor().
-  enum class Kept { ready, stages_only, failed };
-  /// Makes this the factor of `source`'s stages (and N), refactoring only from the block row
-  /// that the first changed stage affects: row i reads stages i-1..i+1, so a change in stage j
-  /// refactors from row j-1. Stages compare by their bits against those of this object's last
-  /// call, which are kept (a cache: the same inputs give the same bits). When they changed and
-  /// more than max_rows rows would be refactored, it only takes the stages (stages_only): its
-  /// rows are refactored by the next call that finds the stages unchanged.
-  Kept factor_as(const BlockTridiagonalSchur& source, int max_rows);
-  /// Takes block rows [0, count) of `other`'s factor, of the same N and the same stages
-  /// there, reading its decoupled rows in place (not copied: `other` must stay unchanged
-  /// while this factor is used, until factor() from a row before count or set_size());
-  /// factor(count) then completes this one. Does not allocate.
-  void share_rows(const BlockTridiagonalSchur& other, int count);
   /// Solves S x = b in place, b holding one 6-vector per block row (6 x N).
   void solve(Eigen::Ref<Matrix6X> b) const;
 
@@ -99,19 +84,11 @@ class BlockTridiagonalSchur {
     Pair kc[18], kr[18];
     double q_next[21];  ///< Q_{i+1} = G_{i+1} M_i^-1 G_{i+1}^T, upper triangle row by row
   };
-  /// Decoupled block row i: the first shared_ are those of *shared_from_ (share_rows).
-  const DecoupledRow& decoupled_row(std::size_t i) const {
-    return i < shared_ ? shared_from_->rows_[i] : rows_[i];
-  }
   bool factor_decoupled(int i);
   bool factor_coupled(int i);
   /// Q_i of block row i - 1 as a full 6x6 (tests only).
   Matrix6 q_block(int i) const;
   int n_ = 0;
-  /// Block rows [0, factored_) hold the factor of the stored stages (factor_as).
-  int factored_ = 0;
-  const BlockTridiagonalSchur* shared_from_ = nullptr;
-  std::size_t shared_ = 0;  ///< decoupled rows read from *shared_from_
   /// First coupled block row (N if none): coupling, once there, stays (eq. 5.4).
   int first_coupled_ = 0;
   std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> stages_;

@@ -135,16 +135,6 @@ struct ActiveSetSolver::Workspace {
     }
   }
 
-  Vector2 world_zmp(int k, const Vector6& c) const {  // R_k zbar
-    const double cs = rot(0, k - 1), sn = rot(1, k - 1);
-    return {cs * c(0) - sn * c(3), sn * c(0) + cs * c(3)};
-  }
-  Vector6 world(int k, const Vector6& c) const {
-    Vector6 x = c;
-    const Vector2 z = world_zmp(k, c);
-    x(0) = z.x(), x(3) = z.y();
-    return x;
-  }
   static int component(int axis) { return 3 * axis; }  // zbar_axis inside cbar
 
   void load(const Problem& p);
@@ -830,7 +820,13 @@ void ActiveSetSolver::Workspace::write_solution(const Problem& p) {
         working.footstep(i, a) == BoundState::free ? 0.0 : shift_multiplier(c);
   }
   for (int k = 1; k <= n; ++k) {
-    solution.state.col(k - 1) = world(k, cbar.col(k - 1));
+    // x_k = cbar_k with its ZMP rotated back, z_k = R_k zbar_k, written in place: a 6-vector
+    // assembled on the stack from scalar stores and copied stalled the store forwarding.
+    const double* c = cbar.col(k - 1).data();
+    double* x = solution.state.col(k - 1).data();
+    const double cs = rot(0, k - 1), sn = rot(1, k - 1);
+    x[0] = cs * c[0] - sn * c[3], x[1] = c[1], x[2] = c[2];
+    x[3] = sn * c[0] + cs * c[3], x[4] = c[4], x[5] = c[5];
     solution.jerk.col(k - 1) = u.col(k - 1);
     solution.dynamics_multiplier.col(k - 1) = lambda.col(k - 1);
     for (int a = 0; a < 2; ++a)

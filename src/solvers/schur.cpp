@@ -189,7 +189,6 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
   }
   DecoupledRow& row = rows_[static_cast<std::size_t>(i)];
   row.w[0] = p, row.w[1] = v, row.w[2] = a;
-  row.m[0] = m00, row.m[1] = m01, row.m[2] = m02, row.m[3] = m11, row.m[4] = m12, row.m[5] = m22;
   Pair* mi = row.m_inv;
   mi[0] = j00 * r, mi[1] = j01 * r, mi[2] = j02 * r;
   mi[3] = j11 * r, mi[4] = j12 * r, mi[5] = j22 * r;
@@ -540,11 +539,9 @@ Eigen::MatrixXd BlockTridiagonalSchur::dense_factor() const {
       continue;
     }
     const DecoupledRow& row = rows_[ui];
+    const Matrix6 m = diagonal_block(i) - q_block(i);  // M_i, block diagonal here
     for (int ax = 0; ax < 2; ++ax) {
-      const Pair* m = row.m;
-      Matrix3 mm;
-      mm << m[0](ax), m[1](ax), m[2](ax), m[1](ax), m[3](ax), m[4](ax), m[2](ax), m[4](ax),
-          m[5](ax);
+      const Matrix3 mm = m.block<3, 3>(3 * ax, 3 * ax);
       const Matrix3 li = mm.llt().matrixL();
       l.block<3, 3>(6 * i + 3 * ax, 6 * i + 3 * ax) = li;
       if (i + 1 < n_) {

@@ -64,8 +64,7 @@ class BlockTridiagonalSchur {
   /// pivots M_i = L_ii L_ii^T; K unit block lower bidiagonal, K_{i+1,i} = S_{i+1,i} M_i^-1
   /// = L_{i+1,i} L_ii^-1). Each entry is a pair (x axis, y axis): both axes at once.
   struct DecoupledRow {
-    Pair m[6];       ///< M_i, upper triangle row by row (00 01 02 11 12 22)
-    Pair m_inv[6];   ///< M_i^-1, likewise
+    Pair m_inv[6];   ///< M_i^-1, upper triangle row by row (00 01 02 11 12 22)
     Pair k[9];       ///< K_{i+1,i}, row major (only when i + 1 < N)
     Pair q_next[6];  ///< Q_{i+1} = K_{i+1,i} M_i K_{i+1,i}^T, upper triangle (i + 1 < N)
     Pair w[3];       ///< W_{i+1} = diag(zbar, cdot, cddot) of stage i's D

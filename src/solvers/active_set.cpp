@@ -149,11 +149,20 @@ struct ActiveSetSolver::Workspace {
   void fill_y(const Eigen::Matrix2Xd* offsets);
   void fill_y_sensitivity(int c);
   // The EQP for the y in y_zmp: into (c, uu, lam); homogeneous: x0 = 0 (a sensitivity).
-  // Returns the relative dynamics defect left.
-  double solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam);
+  // Returns the relative dynamics defect left; with measure false, NAN: the defect is
+  // neither measured nor refined (measure_eqp does both later, if the solution is used).
+  double solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam,
+                   bool measure = true);
+  double measure_eqp(Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam);
+  // The refinement passes after the first (eq. 5.9), from the defect in rhs.
+  double refine_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam,
+                    double defect);
   void start_from_y(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu);
   bool solve_eqp_with_footsteps(double& defect);
-  // v -= D E^T dlambda (dlambda in rhs), then the dynamics defect of v into rhs, in one pass.
+  // v -= D E^T dlambda (dlambda in rhs), then the dynamics defect of v into rhs, in one pass;
+  // or one of the two (the correction alone returns 0).
+  enum class Pass { correct, correct_and_measure, measure };
+  template <Pass kPass = Pass::correct_and_measure>
   double correct_and_measure(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu);
   double shift_multiplier(int c, double* scale = nullptr) const;
   Vector6 lagrangian_gradient(const Matrix6X& l, int k) const;
@@ -164,6 +173,7 @@ struct ActiveSetSolver::Workspace {
   // feasible start (eq. 4.1), which is made only when it is needed.
   SolveStatus run(const Solution* guess);
   bool started = false;  // whether cbar, u hold a feasible iterate (run)
+  bool empty_guess = true;  // whether the working set starts with no bound fixed (solve)
   bool eqp_feasible() const;
   int add_violation_peaks();
   void write_solution(const Problem& p);
@@ -341,24 +351,40 @@ void ActiveSetSolver::Workspace::fill_y_sensitivity(int c) {
 // r - S lambda, computed directly from the dynamics; lambda += S^-1 defect until it is at
 // rounding level. homogeneous: e = 0 (x0 = 0), the sensitivity of eq. (7.5).
 double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu,
-                                             Matrix6X& lam) {
+                                             Matrix6X& lam, bool measure) {
   // First pass: v = y (lambda = 0), so the defect is E y - e (start_from_y). Each pass
   // applies the correction -D E^T dlambda to v itself: recomputing v from the whole lambda
   // would cancel its large entries again and lose the digits the refinement gained.
   start_from_y(homogeneous, c, uu);
-  double defect = INFINITY;
-  for (int pass = 0;; ++pass) {
+  schur.solve(rhs.leftCols(n));
+  lam.leftCols(n) = rhs.leftCols(n);
+  if (!measure) {
+    correct_and_measure<Pass::correct>(homogeneous, c, uu);
+    return NAN;
+  }
+  return refine_eqp(homogeneous, c, uu, lam, correct_and_measure(homogeneous, c, uu));
+}
+
+double ActiveSetSolver::Workspace::refine_eqp(bool homogeneous, Matrix6X& c,
+                                              Eigen::Matrix2Xd& uu, Matrix6X& lam,
+                                              double defect) {
+  // Pass p + 1 while the defect of pass p is above the tolerance, p < refinement_steps
+  // and pass p halved it.
+  double previous = INFINITY;
+  for (int pass = 1; defect > settings.refinement_tolerance && pass <= settings.refinement_steps &&
+                     !(defect > 0.5 * previous);
+       ++pass) {
     schur.solve(rhs.leftCols(n));
-    if (pass == 0) lam.leftCols(n) = rhs.leftCols(n);
-    else lam.leftCols(n) += rhs.leftCols(n);
-    const double previous = defect;
+    lam.leftCols(n) += rhs.leftCols(n);
+    previous = defect;
     defect = correct_and_measure(homogeneous, c, uu);  // the defect into rhs
-    // Stop at the tolerance, when out of passes, or when a pass no longer halves it.
-    if (!(defect > settings.refinement_tolerance) || pass >= settings.refinement_steps ||
-        defect > 0.5 * previous)
-      break;
   }
   return defect;
+}
+
+// The defect of an EQP solved without measuring it, and its refinement.
+double ActiveSetSolver::Workspace::measure_eqp(Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam) {
+  return refine_eqp(false, c, uu, lam, correct_and_measure<Pass::measure>(false, c, uu));
 }
 
 // v = y, u = 0 and rhs = E y - e, the defect of the first pass of eq. (5.9). y is zero but
@@ -461,6 +487,7 @@ bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
 // only, so its defect can replace dlambda_k at once. Returns the largest defect relative to
 // the magnitude of the terms of its sample, as compute_kkt_residuals measures it, and
 // infinity when an entry is not finite.
+template <ActiveSetSolver::Workspace::Pass kPass>
 double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6X& c,
                                                        Eigen::Matrix2Xd& uu) {
   const double inv_jerk = 1.0 / w_jerk;
@@ -469,31 +496,35 @@ double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6
   double largest = 0.0, probe = 0.0;  // std::max drops NaN: probe sums every entry
   Pair l0 = rows(rhs.col(0).data(), 0), l1 = rows(rhs.col(0).data(), 1);
   Pair l2 = rows(rhs.col(0).data(), 2);  // dlambda_k
+  constexpr bool kCorrect = kPass != Pass::measure, kMeasure = kPass != Pass::correct;
   for (int k = 1; k <= n; ++k) {
-    // The correction of cbar_k and u_{k-1}.
-    Pair g0 = -l0, g1 = -l1, g2 = -l2;
-    Pair n0 = Pair::Zero(), n1 = Pair::Zero(), n2 = Pair::Zero();  // dlambda_{k+1}
-    if (k < n) {
-      const SampleDynamics& a = schur.stage(k).dynamics;
-      const double* ln = rhs.col(k).data();
-      n0 = rows(ln, 0), n1 = rows(ln, 1), n2 = rows(ln, 2);
-      g0 += n0;
-      g1 += a.T * n0 + n1;
-      g2 += a.a13 * n0 + a.T * n1 + n2;
-    }
     const double cs = rot(0, k - 1), sn = rot(1, k - 1);
-    g0 = rotate_back(cs, sn, g0);
     const SchurStage& st = schur.stage(k - 1);
-    const double* dd = st.d_state.data();
-    double* ck = c.col(k - 1).data();
-    const Pair zbar = rows(ck, 0) - rows(dd, 0) * g0;
-    const Pair x1k = rows(ck, 1) - rows(dd, 1) * g1, x2k = rows(ck, 2) - rows(dd, 2) * g2;
-    store_rows(ck, 0, zbar), store_rows(ck, 1, x1k), store_rows(ck, 2, x2k);
     const SampleDynamics& d = st.dynamics;
+    double* ck = c.col(k - 1).data();
     double* uk = uu.col(k - 1).data();
-    const Pair ua = pair(uk) - inv_jerk * (d.b1 * l0 + d.b2 * l1 + d.T * l2);
-    store_pair(uk, ua);
-    l0 = n0, l1 = n1, l2 = n2;
+    Pair zbar = rows(ck, 0), x1k = rows(ck, 1), x2k = rows(ck, 2), ua = pair(uk);
+    if (kCorrect) {
+      // The correction of cbar_k and u_{k-1}.
+      Pair g0 = -l0, g1 = -l1, g2 = -l2;
+      Pair n0 = Pair::Zero(), n1 = Pair::Zero(), n2 = Pair::Zero();  // dlambda_{k+1}
+      if (k < n) {
+        const SampleDynamics& a = schur.stage(k).dynamics;
+        const double* ln = rhs.col(k).data();
+        n0 = rows(ln, 0), n1 = rows(ln, 1), n2 = rows(ln, 2);
+        g0 += n0;
+        g1 += a.T * n0 + n1;
+        g2 += a.a13 * n0 + a.T * n1 + n2;
+      }
+      g0 = rotate_back(cs, sn, g0);
+      const double* dd = st.d_state.data();
+      zbar -= rows(dd, 0) * g0, x1k -= rows(dd, 1) * g1, x2k -= rows(dd, 2) * g2;
+      store_rows(ck, 0, zbar), store_rows(ck, 1, x1k), store_rows(ck, 2, x2k);
+      ua -= inv_jerk * (d.b1 * l0 + d.b2 * l1 + d.T * l2);
+      store_pair(uk, ua);
+      l0 = n0, l1 = n1, l2 = n2;
+    }
+    if (!kMeasure) continue;
     // The defect of sample k, into rhs_k (dlambda_k is read).
     const Pair x0k = rotate(cs, sn, zbar);  // z_k = R_k zbar_k
     const Pair r0 = p0 + d.T * p1 + d.a13 * p2 + d.b1 * ua - x0k;
@@ -651,31 +682,37 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
       return SolveStatus::numerical_failure;
     }
     dirty = n;
+    const bool guessing = !started && exact && settings.guess_violation_peaks;
+    // A cold start's first EQP (no bound fixed) is beyond the bounds on any walk: it only
+    // names violation peaks (eq. 6.3), so its defect is measured only if it is used.
+    bool measured = !(guessing && m == 0 && iter == 0 && empty_guess);
     double defect = 0.0;
     if (m == 0) {
       fill_y(nullptr);
-      defect = solve_eqp(false, cbar_next, u_next, lambda);
+      defect = solve_eqp(false, cbar_next, u_next, lambda, measured);
     } else if (!solve_eqp_with_footsteps(defect)) {
       info.message = "the reduced footstep system lost positive definiteness";
-      return SolveStatus::numerical_failure;
-    }
-    if (!(defect <= settings.accuracy_tolerance)) {
-      std::snprintf(message, sizeof message,
-                    "the dynamics defect %.3g exceeds accuracy_tolerance after refinement: "
-                    "the problem is too ill-conditioned (horizon too long for its pendulum?)",
-                    defect);
-      info.message = message;
       return SolveStatus::numerical_failure;
     }
     if (m > 0) compute_offsets(shift_next, off_next);
     // Until an iterate exists: a feasible EQP solution is the first iterate, else the step
     // starts from the feasible start.
     bool feasible = false;
-    if (!started) {
+    bool guess_round = false;  // the EQP named bounds to fix: solve again
+    for (;;) {
+      if (measured && !(defect <= settings.accuracy_tolerance)) {
+        std::snprintf(message, sizeof message,
+                      "the dynamics defect %.3g exceeds accuracy_tolerance after refinement: "
+                      "the problem is too ill-conditioned (horizon too long for its pendulum?)",
+                      defect);
+        info.message = message;
+        return SolveStatus::numerical_failure;
+      }
+      if (started) break;
       feasible = eqp_feasible();
       // Eq. (6.3): while no iterate exists, an EQP solution beyond the bounds only names
       // bounds to fix, its violation peaks; the EQP is solved again with them.
-      if (!feasible && exact && settings.guess_violation_peaks) {
+      if (!feasible && guessing) {
         // The first round also frees the given guess's wrong-signed bounds: the multipliers
         // of an infeasible EQP are no proof, but a wrong hot start shows there (Sec. 6).
         const int freed = first_round ? free_wrong_signed() : n + 1;
@@ -683,12 +720,19 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
         const int first = std::min(add_violation_peaks(), freed);
         if (first <= n) {
           dirty = first - 1;
-          continue;
+          guess_round = true;
+          break;
         }
+      }
+      if (!measured) {  // used after all: measure and refine it, then decide again
+        defect = measure_eqp(cbar_next, u_next, lambda);
+        measured = true;
+        continue;
       }
       started = true;
       if (!feasible) feasible_start(guess);
     }
+    if (guess_round) continue;
     // Ratio test (Algorithm 1, step 2): the largest step that keeps the free bounds. With
     // footsteps the bounded quantity is zbar - off (eq. 7.1), and the free shifts.
     double tau = 1.0;
@@ -884,6 +928,7 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
   w.load(problem);
   // The working set: the guess where it names a finite bound, free elsewhere.
   w.working.reset(w.n, w.m);
+  w.empty_guess = true;
   if (guess.footsteps() == w.m) {
     for (int i = 0; i < w.m; ++i) {
       for (int a = 0; a < 2; ++a) {
@@ -891,7 +936,7 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
         const bool finite = b == BoundState::lower   ? std::isfinite(w.shift_lower(a, i))
                             : b == BoundState::upper ? std::isfinite(w.shift_upper(a, i))
                                                      : false;
-        if (finite) w.working.footstep(i, a) = b;
+        if (finite) w.working.footstep(i, a) = b, w.empty_guess = false;
       }
     }
   }
@@ -901,7 +946,7 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
       const bool finite = b == BoundState::lower   ? std::isfinite(w.lower(a, k - 1))
                           : b == BoundState::upper ? std::isfinite(w.upper(a, k - 1))
                                                    : false;
-      if (finite) w.working.at(k, a) = b;
+      if (finite) w.working.at(k, a) = b, w.empty_guess = false;
     }
   }
   if (guess_solution && guess_solution->size() == 0) guess_solution = nullptr;

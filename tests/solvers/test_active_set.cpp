@@ -397,13 +397,45 @@ TEST(ActiveSet, FailureBeforeTheFirstIterateReturnsTheFeasibleStart) {
   for (std::uint64_t seed = 410; seed < 414; ++seed) {
     const Problem p = test::random_problem(seed, o);
     ActiveSetSettings settings;
-    settings.accuracy_tolerance = 1e-300;  // no first EQP is accurate enough
+    settings.accuracy_tolerance = 1e-300;  // no EQP is accurate enough
     ActiveSetSolver solver(o.samples, settings);
     ASSERT_EQ(solver.solve(p), SolveStatus::numerical_failure) << seed;
-    EXPECT_EQ(solver.info().iterations, 1);
+    // The first EQP of a cold start beyond the bounds only names violation peaks and is not
+    // measured; the second, the first that could be an iterate, is.
+    EXPECT_EQ(solver.info().iterations, 2);
     const KktResiduals r = compute_kkt_residuals(p, solver.solution());
     EXPECT_LT(r.bound_violation, kKktTolerance) << seed;
     EXPECT_LT(r.dynamics_relative, kKktTolerance) << seed;
+  }
+}
+
+// A cold start's first EQP is measured (and refined) only when its solution is used: with
+// bounds that never bind it is the optimum, and its defect decides the status.
+// The approximate mode measures and refines every EQP: with one EQP both modes must agree
+// bit for bit.
+TEST(ActiveSet, ColdStartMeasuresAFirstEqpThatIsUsed) {
+  for (int n : {75, 300}) {
+    test::RandomProblemOptions o;
+    o.samples = n;
+    for (std::uint64_t seed = 420; seed < 426; ++seed) {
+      Problem p = test::random_problem(seed, o);
+      for (PreviewSample& q : p.preview) q.zmp_min.setConstant(-1e3), q.zmp_max.setConstant(1e3);
+      ActiveSetSolver solver(n), paper(n, ActiveSetSettings::paper_approximate());
+      ASSERT_EQ(solver.solve(p), SolveStatus::solved) << seed;
+      EXPECT_EQ(solver.info().iterations, 1);
+      EXPECT_EQ(solver.info().active_set_size, 0);
+      EXPECT_LT(compute_kkt_residuals(p, solver.solution()).max_relative(), kKktTolerance);
+      ASSERT_EQ(paper.solve(p), SolveStatus::solved) << seed;
+      EXPECT_TRUE(solver.solution().state == paper.solution().state) << n << " " << seed;
+      EXPECT_TRUE(solver.solution().jerk == paper.solution().jerk) << n << " " << seed;
+      EXPECT_TRUE(solver.solution().dynamics_multiplier == paper.solution().dynamics_multiplier)
+          << n << " " << seed;
+      ActiveSetSettings settings;
+      settings.accuracy_tolerance = 1e-300;
+      ActiveSetSolver strict(n, settings);
+      ASSERT_EQ(strict.solve(p), SolveStatus::numerical_failure) << seed;
+      EXPECT_EQ(strict.info().iterations, 1);
+    }
   }
 }
 

@@ -157,13 +157,15 @@ struct ActiveSetSolver::Workspace {
   // The refinement passes after the first (eq. 5.9), from the defect in rhs.
   double refine_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam,
                     double defect);
-  void start_from_y(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu);
+  // v = y, u = 0 and the defect E y - e into r.
+  void start_from_y(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& r);
   bool solve_eqp_with_footsteps(double& defect);
-  // v -= D E^T dlambda (dlambda in rhs), then the dynamics defect of v into rhs, in one pass;
-  // or one of the two (the correction alone returns 0).
+  // v -= D E^T dlambda (dlambda in dl), then the dynamics defect of v into rhs, in one pass
+  // (dl may be rhs itself); or one of the two (the correction alone returns 0).
   enum class Pass { correct, correct_and_measure, measure };
   template <Pass kPass = Pass::correct_and_measure>
-  double correct_and_measure(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu);
+  double correct_and_measure(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu,
+                             const Matrix6X& dl);
   double shift_multiplier(int c, double* scale = nullptr) const;
   Vector6 lagrangian_gradient(const Matrix6X& l, int k) const;
   double multiplier(int k, int axis, const Matrix6X& point) const;
@@ -355,14 +357,14 @@ double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eige
   // First pass: v = y (lambda = 0), so the defect is E y - e (start_from_y). Each pass
   // applies the correction -D E^T dlambda to v itself: recomputing v from the whole lambda
   // would cancel its large entries again and lose the digits the refinement gained.
-  start_from_y(homogeneous, c, uu);
-  schur.solve(rhs.leftCols(n));
-  lam.leftCols(n) = rhs.leftCols(n);
+  // The first solve in lam itself: lambda = 0 before it, so dlambda is lambda.
+  start_from_y(homogeneous, c, uu, lam);
+  schur.solve(lam.leftCols(n));
   if (!measure) {
-    correct_and_measure<Pass::correct>(homogeneous, c, uu);
+    correct_and_measure<Pass::correct>(homogeneous, c, uu, lam);
     return NAN;
   }
-  return refine_eqp(homogeneous, c, uu, lam, correct_and_measure(homogeneous, c, uu));
+  return refine_eqp(homogeneous, c, uu, lam, correct_and_measure(homogeneous, c, uu, lam));
 }
 
 double ActiveSetSolver::Workspace::refine_eqp(bool homogeneous, Matrix6X& c,
@@ -377,21 +379,21 @@ double ActiveSetSolver::Workspace::refine_eqp(bool homogeneous, Matrix6X& c,
     schur.solve(rhs.leftCols(n));
     lam.leftCols(n) += rhs.leftCols(n);
     previous = defect;
-    defect = correct_and_measure(homogeneous, c, uu);  // the defect into rhs
+    defect = correct_and_measure(homogeneous, c, uu, rhs);  // the defect into rhs
   }
   return defect;
 }
 
 // The defect of an EQP solved without measuring it, and its refinement.
 double ActiveSetSolver::Workspace::measure_eqp(Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam) {
-  return refine_eqp(false, c, uu, lam, correct_and_measure<Pass::measure>(false, c, uu));
+  return refine_eqp(false, c, uu, lam, correct_and_measure<Pass::measure>(false, c, uu, rhs));
 }
 
-// v = y, u = 0 and rhs = E y - e, the defect of the first pass of eq. (5.9). y is zero but
+// v = y, u = 0 and r = E y - e, the defect of the first pass of eq. (5.9). y is zero but
 // for the rotated ZMP and A e1 = e1 (eq. 1.3), so per axis the defect of sample k is
 // (z_{k-1} - z_k, 0, 0) with z_k = R_k zbar_k; sample 1 starts from x0 (0 when homogeneous).
 void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& c,
-                                              Eigen::Matrix2Xd& uu) {
+                                              Eigen::Matrix2Xd& uu, Matrix6X& rr) {
   uu.leftCols(n).setZero();
   Pair prev = Pair::Zero();  // z_{k-1}; for k = 1 the ZMP row of A_0 x0
   const SampleDynamics& d0 = schur.stage(0).dynamics;
@@ -402,13 +404,13 @@ void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& c,
     const Pair z = rotate(rot(0, k - 1), rot(1, k - 1), y);
     double* ck = c.col(k - 1).data();
     ck[0] = y(0), ck[1] = 0.0, ck[2] = 0.0, ck[3] = y(1), ck[4] = 0.0, ck[5] = 0.0;
-    double* r = rhs.col(k - 1).data();
+    double* r = rr.col(k - 1).data();
     const Pair r0 = prev - z;
     r[0] = r0(0), r[1] = 0.0, r[2] = 0.0, r[3] = r0(1), r[4] = 0.0, r[5] = 0.0;
     prev = z;
   }
   if (!homogeneous) {  // A_0 x0 - x_1 in the velocities and accelerations
-    double* r = rhs.col(0).data();
+    double* r = rr.col(0).data();
     store_rows(r, 1, rows(x, 1) + d0.T * rows(x, 2));
     store_rows(r, 2, rows(x, 2));
   }
@@ -480,7 +482,7 @@ bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
   return true;
 }
 
-// One pass over the samples (eq. 5.3, 5.9): first v -= D E^T dlambda, dlambda in rhs, where
+// One pass over the samples (eq. 5.3, 5.9): first v -= D E^T dlambda, dlambda in dl, where
 // E^T dlambda for cbar_k is Rbar_k^T (-dlambda_k + A_k^T dlambda_{k+1}) and for u_{k-1} it is
 // B_{k-1}^T dlambda_k; then rhs_k = A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k of the corrected
 // (c, uu), world frame (x0 = 0 when homogeneous). Sample k reads dlambda_k and dlambda_{k+1}
@@ -489,13 +491,14 @@ bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
 // infinity when an entry is not finite.
 template <ActiveSetSolver::Workspace::Pass kPass>
 double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6X& c,
-                                                       Eigen::Matrix2Xd& uu) {
+                                                       Eigen::Matrix2Xd& uu,
+                                                       const Matrix6X& dl) {
   const double inv_jerk = 1.0 / w_jerk;
   Pair p0 = Pair::Zero(), p1 = Pair::Zero(), p2 = Pair::Zero();  // x_{k-1}
   if (!homogeneous) p0 = rows(x0.data(), 0), p1 = rows(x0.data(), 1), p2 = rows(x0.data(), 2);
   double largest = 0.0, probe = 0.0;  // std::max drops NaN: probe sums every entry
-  Pair l0 = rows(rhs.col(0).data(), 0), l1 = rows(rhs.col(0).data(), 1);
-  Pair l2 = rows(rhs.col(0).data(), 2);  // dlambda_k
+  Pair l0 = rows(dl.col(0).data(), 0), l1 = rows(dl.col(0).data(), 1);
+  Pair l2 = rows(dl.col(0).data(), 2);  // dlambda_k
   constexpr bool kCorrect = kPass != Pass::measure, kMeasure = kPass != Pass::correct;
   for (int k = 1; k <= n; ++k) {
     const double cs = rot(0, k - 1), sn = rot(1, k - 1);
@@ -510,7 +513,7 @@ double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6
       Pair n0 = Pair::Zero(), n1 = Pair::Zero(), n2 = Pair::Zero();  // dlambda_{k+1}
       if (k < n) {
         const SampleDynamics& a = schur.stage(k).dynamics;
-        const double* ln = rhs.col(k).data();
+        const double* ln = dl.col(k).data();
         n0 = rows(ln, 0), n1 = rows(ln, 1), n2 = rows(ln, 2);
         g0 += n0;
         g1 += a.T * n0 + n1;
@@ -800,8 +803,8 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
       ++info.added;
       continue;
     }
-    cbar.leftCols(n) = cbar_next.leftCols(n);
-    u.leftCols(n) = u_next.leftCols(n);
+    cbar.swap(cbar_next);  // the next EQP overwrites cbar_next and u_next whole
+    u.swap(u_next);
     if (m > 0) {
       shift.leftCols(m) = shift_next.leftCols(m);
       off.leftCols(n) = off_next.leftCols(n);

@@ -175,7 +175,10 @@ struct ActiveSetSolver::Workspace {
   // feasible start (eq. 4.1), which is made only when it is needed.
   SolveStatus run(const Solution* guess);
   bool started = false;  // whether cbar, u hold a feasible iterate (run)
-  bool empty_guess = true;  // whether the working set starts with no bound fixed (solve)
+  // Whether solve() was given no working set (solve(problem), or an empty ActiveSet): a hot
+  // start whose working set is empty mostly has a feasible first EQP, a cold start on a walk
+  // does not.
+  bool cold_start = true;
   bool eqp_feasible() const;
   int add_violation_peaks();
   void write_solution(const Problem& p);
@@ -688,7 +691,7 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
     const bool guessing = !started && exact && settings.guess_violation_peaks;
     // A cold start's first EQP (no bound fixed) is beyond the bounds on any walk: it only
     // names violation peaks (eq. 6.3), so its defect is measured only if it is used.
-    bool measured = !(guessing && m == 0 && iter == 0 && empty_guess);
+    bool measured = !(guessing && m == 0 && iter == 0 && cold_start);
     double defect = 0.0;
     if (m == 0) {
       fill_y(nullptr);
@@ -931,7 +934,7 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
   w.load(problem);
   // The working set: the guess where it names a finite bound, free elsewhere.
   w.working.reset(w.n, w.m);
-  w.empty_guess = true;
+  w.cold_start = guess.samples() == 0 && guess.footsteps() == 0;
   if (guess.footsteps() == w.m) {
     for (int i = 0; i < w.m; ++i) {
       for (int a = 0; a < 2; ++a) {
@@ -939,7 +942,7 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
         const bool finite = b == BoundState::lower   ? std::isfinite(w.shift_lower(a, i))
                             : b == BoundState::upper ? std::isfinite(w.shift_upper(a, i))
                                                      : false;
-        if (finite) w.working.footstep(i, a) = b, w.empty_guess = false;
+        if (finite) w.working.footstep(i, a) = b;
       }
     }
   }
@@ -949,7 +952,7 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
       const bool finite = b == BoundState::lower   ? std::isfinite(w.lower(a, k - 1))
                           : b == BoundState::upper ? std::isfinite(w.upper(a, k - 1))
                                                    : false;
-      if (finite) w.working.at(k, a) = b, w.empty_guess = false;
+      if (finite) w.working.at(k, a) = b;
     }
   }
   if (guess_solution && guess_solution->size() == 0) guess_solution = nullptr;

@@ -689,8 +689,8 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
     }
     dirty = n;
     const bool guessing = !started && exact && settings.guess_violation_peaks;
-    // A cold start's first EQP (no bound fixed) is beyond the bounds on any walk: it only
-    // names violation peaks (eq. 6.3), so its defect is measured only if it is used.
+    // A cold start's first EQP (no bound fixed) leaves the bounds on a walk, and then it only
+    // names violation peaks (eq. 6.3): its defect is measured only if it is used.
     bool measured = !(guessing && m == 0 && iter == 0 && cold_start);
     double defect = 0.0;
     if (m == 0) {

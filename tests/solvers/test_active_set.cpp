@@ -410,9 +410,8 @@ TEST(ActiveSet, FailureBeforeTheFirstIterateReturnsTheFeasibleStart) {
 }
 
 // A cold start's first EQP is measured (and refined) only when its solution is used: with
-// bounds that never bind it is the optimum, and its defect decides the status.
-// The approximate mode measures and refines every EQP: with one EQP both modes must agree
-// bit for bit.
+// bounds that never bind it is the optimum, and its defect decides the status. The
+// approximate mode measures and refines every EQP: with one EQP both modes agree bit for bit.
 TEST(ActiveSet, ColdStartMeasuresAFirstEqpThatIsUsed) {
   for (int n : {75, 300}) {
     test::RandomProblemOptions o;

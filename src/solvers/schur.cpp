@@ -1,6 +1,8 @@
 #include "zmpc/solvers/schur.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <Eigen/Cholesky>
 
@@ -45,6 +47,8 @@ void BlockTridiagonalSchur::reserve(int max_blocks) {
   rows_.resize(n);
   coupled_rows_.resize(n);
   coupled_.assign(n, 0);
+  inputs_.resize(n);
+  factored_rows_ = 0;
 }
 
 void BlockTridiagonalSchur::set_size(int n) { n_ = n; }
@@ -390,8 +394,38 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
   return true;
 }
 
+namespace {
+static_assert(sizeof(SchurStage) == 14 * sizeof(double), "SchurStage: doubles, no padding");
+inline bool same_bits(const void* a, const void* b, std::size_t size) {
+  return std::memcmp(a, b, size) == 0;
+}
+}  // namespace
+
+bool BlockTridiagonalSchur::same_inputs(int i) const {
+  const RowInputs& in = inputs_[static_cast<std::size_t>(i)];
+  if (!same_bits(&in.stage, &stage(i), sizeof(SchurStage))) return false;
+  if (i + 1 == n_) return true;  // K_{i+1,i} and Q_{i+1} are not read
+  const SampleDynamics& next = stage(i + 1).dynamics;
+  return same_bits(&in.next_T, &next.T, sizeof(double)) &&
+         same_bits(&in.next_a13, &next.a13, sizeof(double));
+}
+
+void BlockTridiagonalSchur::record_inputs(int i) {
+  RowInputs& in = inputs_[static_cast<std::size_t>(i)];
+  in.stage = stage(i);
+  const bool last = i + 1 == n_;
+  in.next_T = last ? NAN : stage(i + 1).dynamics.T;
+  in.next_a13 = last ? NAN : stage(i + 1).dynamics.a13;
+}
+
 bool BlockTridiagonalSchur::factor(int first) {
   if (first < 0) first = 0;
+  // Rows whose inputs did not change since they were factored keep their factor, as long
+  // as every row before them does (the factor is a recursion down the rows, eq. 5.6).
+  first = std::min(first, factored_rows_);
+  while (first < n_ && first < factored_rows_ && same_inputs(first)) ++first;
+  kept_rows_ = first;
+  factored_rows_ = first;
   // Rows before `first` keep their factor, and so the first coupled row if it is among them.
   if (first == 0 || !coupled_[static_cast<std::size_t>(first - 1)]) first_coupled_ = n_;
   for (int i = first; i < n_; ++i) {
@@ -401,6 +435,8 @@ bool BlockTridiagonalSchur::factor(int first) {
     coupled_[ui] = coupled_before || rotated(stage(i)).zxy != 0.0;
     if (coupled_[ui] && !coupled_before) first_coupled_ = i;
     if (!(coupled_[ui] ? factor_coupled(i) : factor_decoupled(i))) return false;
+    record_inputs(i);
+    factored_rows_ = i + 1;
   }
   return true;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
@@ -153,6 +154,98 @@ TEST(Schur, ReuseAcrossSizesAndCoupling) {
     const Eigen::Map<const Eigen::VectorXd> xv(x.data(), 6 * n), bv(b.data(), 6 * n);
     EXPECT_LT((s.dense_matrix() * xv - bv).norm() / bv.norm(), 1e-9) << "n " << n;
   }
+}
+
+// factor() keeps the rows whose inputs repeat, up to the first changed one, as a walk's next
+// QP repeats the first stages of the previous one: the count it keeps follows from the change
+// (stage j's weights or rotation: rows 0..j-1; its T and h, which row j - 1 reads through
+// K_{j,j-1}: rows 0..j-2; a new size), and the factor and a solve are the bits of a fresh one.
+TEST(Schur, KeepsTheRowsWhoseInputsRepeat) {
+  constexpr int kCap = 40;
+  std::mt19937_64 rng(77);
+  std::uniform_int_distribution<int> pick(0, kCap - 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  BlockTridiagonalSchur s;
+  randomise(s, kCap, rng, 0.3);
+  ASSERT_TRUE(s.factor());
+  EXPECT_EQ(s.kept_rows(), 0);
+  ASSERT_TRUE(s.factor());
+  EXPECT_EQ(s.kept_rows(), kCap) << "nothing changed";
+  int n = kCap;
+  // Whether row i was last factored as the last row (without K_{i+1,i}): kept only while it
+  // is still the last one or beyond the size.
+  std::vector<bool> factored_as_last(kCap, false);
+  factored_as_last[kCap - 1] = true;
+  for (int change = 0; change < 40; ++change) {
+    int expected = 0;
+    const int j = std::min(pick(rng), n - 1);
+    SchurStage& st = s.stage(j);
+    switch (change % 5) {
+      case 0:  // toggle the x ZMP: fixed <-> free
+        st.d_state(0) = st.d_state(0) == 0.0 ? 1.0 / 2000.0 : 0.0;
+        expected = j;
+        break;
+      case 1: {  // rotate the support
+        const double theta = 6.3 * u(rng);
+        st.cos_theta = std::cos(theta), st.sin_theta = std::sin(theta);
+        expected = j;
+        break;
+      }
+      case 2:  // the jerk weight
+        st.d_jerk *= 1.5;
+        expected = j;
+        break;
+      case 3:  // a new sample length: row j - 1 reads it
+        st.dynamics = SampleDynamics::make(st.dynamics.T * 1.1, 0.05, 0.06);
+        expected = std::max(j - 1, 0);
+        break;
+      default: {  // a new size, the stages kept; a grown last row needs its K again
+        const int next = 1 + pick(rng);
+        expected = std::min(next, n);
+        for (int i = 0; i < expected; ++i)
+          if (factored_as_last[i] && i + 1 < next) expected = i;
+        n = next;
+        s.set_size(n);
+        break;
+      }
+    }
+    ASSERT_TRUE(s.factor());
+    const std::string what = "change " + std::to_string(change) + " at " + std::to_string(j);
+    EXPECT_EQ(s.kept_rows(), expected) << what;
+    for (int i = s.kept_rows(); i < n; ++i) factored_as_last[i] = i + 1 == n;
+    BlockTridiagonalSchur fresh;
+    fresh.reserve(n);
+    fresh.set_size(n);
+    for (int i = 0; i < n; ++i) fresh.stage(i) = s.stage(i);
+    ASSERT_TRUE(fresh.factor());
+    Matrix6X b(6, n);
+    for (int i = 0; i < b.size(); ++i) b.data()[i] = u(rng) - 0.5;
+    Matrix6X x = b, x_fresh = b;
+    s.solve(x);
+    fresh.solve(x_fresh);
+    EXPECT_TRUE(x == x_fresh) << what << ": the kept rows give other bits";
+    EXPECT_TRUE(s.dense_factor() == fresh.dense_factor()) << what;
+  }
+}
+
+// A row whose factor failed is not kept: the next factor() redoes it.
+TEST(Schur, DoesNotKeepARowThatFailed) {
+  std::mt19937_64 rng(78);
+  BlockTridiagonalSchur s;
+  randomise(s, 10, rng, 0.0);
+  ASSERT_TRUE(s.factor());
+  const Vector6 weights = s.stage(6).d_state;
+  s.stage(6).d_state.setConstant(-1.0);  // S no longer positive definite from row 6
+  ASSERT_FALSE(s.factor());
+  EXPECT_EQ(s.kept_rows(), 6);
+  s.stage(6).d_state = weights;  // back to the inputs of the first factor
+  ASSERT_TRUE(s.factor());
+  EXPECT_EQ(s.kept_rows(), 6) << "row 6 was overwritten by the failed factor";
+  BlockTridiagonalSchur fresh;
+  randomise(fresh, 10, rng, 0.0);
+  for (int i = 0; i < 10; ++i) fresh.stage(i) = s.stage(i);
+  ASSERT_TRUE(fresh.factor());
+  EXPECT_TRUE(s.dense_factor() == fresh.dense_factor());
 }
 
 // Checks of one factorisation against dense Eigen: S = E D E^T, L against a fresh LLT,

@@ -14,6 +14,7 @@
 // inverse Hessian for the variables of sample i+1 (cbar_{i+1}, 6 entries; 0 for a fixed
 // variable) and for the jerk u_i (2 entries).
 
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,7 +48,13 @@ class BlockTridiagonalSchur {
   /// which is valid when no stage before `first` changed (eq. 5.7). A change of stage j's
   /// weights affects block rows j and j+1, so refactor from j. Returns false if S is not
   /// numerically positive definite.
+  /// Rows from `first` on whose inputs are the same bits as when they were last factored,
+  /// with every row before them kept, keep their factor too: a row's factor is a function of
+  /// its inputs and of its predecessor's factor alone. So a walk's next QP, whose first
+  /// samples repeat the previous QP's stages, refactors only from its first changed stage.
   bool factor(int first = 0);
+  /// The number of block rows the last factor() call kept (for tests and benchmarks).
+  int kept_rows() const { return kept_rows_; }
   /// Solves S x = b in place, b holding one 6-vector per block row (6 x N).
   void solve(Eigen::Ref<Matrix6X> b) const;
 
@@ -85,6 +92,18 @@ class BlockTridiagonalSchur {
   };
   bool factor_decoupled(int i);
   bool factor_coupled(int i);
+  /// What block row i was factored from: stage i and the next stage's T and a13 (NaN for
+  /// the last row, which has no K_{i+1,i}).
+  struct RowInputs {
+    SchurStage stage;
+    double next_T = NAN, next_a13 = NAN;
+  };
+  bool same_inputs(int i) const;
+  void record_inputs(int i);
+  /// Block rows 0..factored_rows_-1 hold the factor of the inputs recorded for them.
+  int factored_rows_ = 0;
+  int kept_rows_ = 0;
+  std::vector<RowInputs, Eigen::aligned_allocator<RowInputs>> inputs_;
   /// Q_i of block row i - 1 as a full 6x6 (tests only).
   Matrix6 q_block(int i) const;
   int n_ = 0;

@@ -19,6 +19,8 @@ inline Pair pair(const double* v) { return Pair(v[0], v[1]); }
 inline double max_of(const Pair& v) { return std::max(v(0), v(1)); }
 // max(max(acc, v_x), v_y): the per-axis fold, in the same order (NaN is dropped the same way).
 inline double fold_max(double acc, const Pair& v) { return std::max(std::max(acc, v(0)), v(1)); }
+// |v|^2 of a pair, x then y (the operations of a per-axis squared norm).
+inline double squared(const Pair& v) { return v(0) * v(0) + v(1) * v(1); }
 // max(a, max(b, c)) per lane, as std::max (Eigen's max keeps its NaN behaviour).
 inline Pair max3(const Pair& a, const Pair& b, const Pair& c) { return a.max(b.max(c)); }
 
@@ -159,10 +161,10 @@ double input_stationarity_scale(const Weights& w, const double* u, const double*
 // Without footstep variables (kShifts false) the shift is left out instead of added as 0.0:
 // only the sign of a zero in the reference can differ, which no figure shows. With them, the
 // footsteps' stationarity sums of eq. (7.3) are accumulated in the same pass (into feet).
-template <bool kShifts>
-void sample_residuals(const Problem& p, const Solution& s,
-                                                const Weights& w, KktResiduals& r,
-                      double& probe, FootstepRows* feet) {
+// With kObjective, the samples' terms of the objective too, as sample_objective sums them.
+template <bool kShifts, bool kObjective = false>
+void sample_residuals(const Problem& p, const Solution& s, const Weights& w, KktResiduals& r,
+                      double& probe, FootstepRows* feet, double* objective = nullptr) {
   const int n = p.size();
   static constexpr double kZero6[6] = {};  // lambda_{N+1} = 0, eq. (2.5)
   static const PairDynamics kNone;         // A_N = 0: no coupling after the last sample
@@ -176,6 +178,10 @@ void sample_residuals(const Problem& p, const Solution& s,
   // Rarely updated, kept in r (fewer spills in the loop: 0.9% of its instructions).
   r.dynamics_relative = 0.0, r.complementarity = 0.0, r.complementarity_relative = 0.0;
   double sum = probe;
+  const double c_jerk = 0.5 * p.weights.jerk, c_zmp = 0.5 * p.weights.zmp;
+  const double c_velocity = 0.5 * p.weights.velocity;
+  const double c_acceleration = 0.5 * p.weights.acceleration;
+  double f_sum = 0.0;  // the objective's terms
   Rotation rot(p.preview[0].theta);
   for (int k = 1; k <= n; ++k) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
@@ -192,6 +198,14 @@ void sample_residuals(const Problem& p, const Solution& s,
     if (kShifts) shift = support_shift(q, feet);
     rot.set(q.theta);
     const Pair ref = kShifts ? Pair(pair(q.zmp_ref.data()) + shift) : pair(q.zmp_ref.data());
+    if (kObjective) {  // the operations of sample_objective
+      f_sum += c_jerk * squared(u);
+      Pair e = rows(x, 0) - pair(q.zmp_ref.data());
+      if (kShifts) e -= shift;
+      f_sum += c_zmp * squared(e);
+      f_sum += c_velocity * squared(rows(x, 1));
+      f_sum += c_acceleration * squared(rows(x, 2));
+    }
 
     // Dynamics, eq. (2.4): A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k.
     const Pair xp0 = rows(xp, 0), xp1 = rows(xp, 1), xp2 = rows(xp, 2);
@@ -260,16 +274,25 @@ void sample_residuals(const Problem& p, const Solution& s,
   r.stationarity = stationarity_abs, r.stationarity_relative = stationarity_rel;
   r.bound_violation = bound_violation;
   probe = sum;
+  if (kObjective) *objective = f_sum;
 }
 
 // The figures of a problem with footstep variables: those of its samples (with shifts) and
 // those of its footsteps' stationarity and bounds.
 void footstep_residuals(const Problem& p, const Solution& s, const Weights& w,
-                        KktResiduals& r, double& probe) {
+                        KktResiduals& r, double& probe, double* objective) {
   // footsteps <= kMaxFootstepVariables here: the solution's shift columns are bounded by it.
   FootstepRows feet[kMaxFootstepVariables];
   footstep_rows(p, s, feet);
-  if (p.size() > 0) sample_residuals<true>(p, s, w, r, probe, feet);
+  if (objective) {
+    *objective = 0.0;
+    if (p.size() > 0) sample_residuals<true, true>(p, s, w, r, probe, feet, objective);
+    for (int i = 0; i < p.footstep_count(); ++i)  // as objective() adds them
+      *objective += 0.5 * p.footsteps[static_cast<std::size_t>(i)].weight *
+                    s.footstep_shift.col(i).squaredNorm();
+  } else if (p.size() > 0) {
+    sample_residuals<true>(p, s, w, r, probe, feet);
+  }
   // Stationarity in s_i, eq. (7.3): mu_i s_i + sum_k a_ki R_i^T (R_k mu_k - w_zmp e_k) - nu_i,
   // the sums accumulated by sample_residuals in its one pass over the samples (O(N + m), no
   // allocation: solvers call this inside solve()).
@@ -306,7 +329,6 @@ double sample_objective(const Problem& p, const Solution& s, const FootstepRows*
   const Weights& w = p.weights;
   const double c_jerk = 0.5 * w.jerk, c_zmp = 0.5 * w.zmp, c_velocity = 0.5 * w.velocity;
   const double c_acceleration = 0.5 * w.acceleration;
-  const auto squared = [](const Pair& v) { return v(0) * v(0) + v(1) * v(1); };
   double f = 0.0;
   for (int k = 1; k <= p.size(); ++k) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
@@ -321,6 +343,40 @@ double sample_objective(const Problem& p, const Solution& s, const FootstepRows*
   return f;
 }
 
+// compute_kkt_residuals, and with `f` the objective as objective() computes it.
+KktResiduals residuals(const Problem& p, const Solution& s, const Weights& w, double* f) {
+  KktResiduals r;
+  const int n = p.size();
+  const int footsteps = p.footstep_count();
+  if (s.size() != n || s.jerk.cols() != n || s.dynamics_multiplier.cols() != n ||
+      s.bound_multiplier.cols() != n || s.footstep_shift.cols() != footsteps ||
+      s.footstep_multiplier.cols() != footsteps) {
+    r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
+    r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
+    if (f) *f = std::nan("");  // as objective(): the solution does not belong to the problem
+    return r;
+  }
+  // std::max drops NaN: every residual is also summed into `probe`, so that a NaN or an
+  // infinity anywhere in the solution poisons the result.
+  double probe = 0.0;
+  if (footsteps > 0) footstep_residuals(p, s, w, r, probe, f);
+  if (footsteps == 0) {
+    if (f) *f = 0.0;
+    if (n > 0 && f) sample_residuals<false, true>(p, s, w, r, probe, nullptr, f);
+    if (n > 0 && !f) sample_residuals<false>(p, s, w, r, probe, nullptr);
+  }
+  // NaN anywhere must not read as a small residual.
+  if (!std::isfinite(probe)) {
+    r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
+    r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
+  }
+  auto poison = [](double& v) { if (std::isnan(v)) v = INFINITY; };
+  poison(r.stationarity), poison(r.dynamics), poison(r.bound_violation);
+  poison(r.complementarity), poison(r.stationarity_relative), poison(r.dynamics_relative);
+  poison(r.complementarity_relative);
+  return r;
+}
+
 }  // namespace
 
 double KktResiduals::max_relative() const {
@@ -333,32 +389,14 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s) {
 }
 
 KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const Weights& w) {
-  KktResiduals r;
-  const int n = p.size();
-  const int footsteps = p.footstep_count();
-  if (s.size() != n || s.jerk.cols() != n || s.dynamics_multiplier.cols() != n ||
-      s.bound_multiplier.cols() != n || s.footstep_shift.cols() != footsteps ||
-      s.footstep_multiplier.cols() != footsteps) {
-    r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
-    r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
-    return r;
-  }
-  // std::max drops NaN: every residual is also summed into `probe`, so that a NaN or an
-  // infinity anywhere in the solution poisons the result.
-  double probe = 0.0;
-  if (footsteps > 0) footstep_residuals(p, s, w, r, probe);
-  if (n > 0 && footsteps == 0) sample_residuals<false>(p, s, w, r, probe, nullptr);
-  // NaN anywhere must not read as a small residual.
-  if (!std::isfinite(probe)) {
-    r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
-    r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
-  }
-  auto poison = [](double& v) { if (std::isnan(v)) v = INFINITY; };
-  poison(r.stationarity), poison(r.dynamics), poison(r.bound_violation);
-  poison(r.complementarity), poison(r.stationarity_relative), poison(r.dynamics_relative);
-  poison(r.complementarity_relative);
-  return r;
+  return residuals(p, s, w, nullptr);
 }
+
+KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const Weights& w,
+                                   double& f) {
+  return residuals(p, s, w, &f);
+}
+
 
 double objective(const Problem& p, const Solution& s) {
   if (s.size() != p.size() || s.jerk.cols() != p.size() ||

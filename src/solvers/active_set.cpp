@@ -181,7 +181,7 @@ struct ActiveSetSolver::Workspace {
   bool cold_start = true;
   bool eqp_feasible() const;
   int add_violation_peaks();
-  void write_solution(const Problem& p);
+  void write_solution();
 };
 
 void ActiveSetSolver::Workspace::load(const Problem& p) {
@@ -860,7 +860,7 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   return SolveStatus::iteration_limit;
 }
 
-void ActiveSetSolver::Workspace::write_solution(const Problem& p) {
+void ActiveSetSolver::Workspace::write_solution() {
   // Allocates only when N or the footstep count changes.
   if (solution.size() != n || solution.footstep_count() != m) solution.resize(n, m);
   for (int c = 0; c < 2 * m; ++c) {
@@ -883,7 +883,6 @@ void ActiveSetSolver::Workspace::write_solution(const Problem& p) {
       solution.bound_multiplier(a, k - 1) =
           working.at(k, a) == BoundState::free ? 0.0 : multiplier(k, a, cbar);
   }
-  info.objective = objective(p, solution);
   info.active_set_size = working.count();
 }
 
@@ -958,12 +957,15 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
   if (guess_solution && guess_solution->size() == 0) guess_solution = nullptr;
   w.info.status = w.run(guess_solution);
   if (!w.started) w.feasible_start(guess_solution);  // failed before its first iterate
-  w.write_solution(problem);  // the last feasible iterate, whatever the status
-  if (w.settings.check_kkt && w.info.status == SolveStatus::solved) {
+  w.write_solution();  // the last feasible iterate, whatever the status
+  if (!(w.settings.check_kkt && w.info.status == SolveStatus::solved)) {
+    w.info.objective = objective(problem, w.solution);
+  } else {
     Weights solved_weights = problem.weights;  // the regularised problem actually solved
     if (solved_weights.acceleration == 0.0)
       solved_weights.acceleration = w.regularization_weight(problem.weights);
-    w.info.kkt = compute_kkt_residuals(problem, w.solution, solved_weights);
+    // The objective in the same pass (of problem.weights: the problem as posed).
+    w.info.kkt = compute_kkt_residuals(problem, w.solution, solved_weights, w.info.objective);
     const KktResiduals& r = w.info.kkt;
     const double worst = w.settings.mode == ActiveSetSettings::Mode::exact
                              ? r.max_relative()

@@ -287,7 +287,7 @@ struct InteriorPointSolver::Workspace {
   SolveStatus reduced_failure();
   SolveStatus run_primal_dual();
   SolveStatus run_barrier(bool warm);
-  void write_solution(const Problem& p);
+  void write_solution();
 };
 
 void InteriorPointSolver::Workspace::load(const Problem& p) {
@@ -1347,7 +1347,7 @@ SolveStatus InteriorPointSolver::Workspace::run_barrier(bool warm) {
   }
 }
 
-void InteriorPointSolver::Workspace::write_solution(const Problem& p) {
+void InteriorPointSolver::Workspace::write_solution() {
   // Allocates only when N or the footstep count changes.
   if (solution.size() != n || solution.footstep_count() != m) solution.resize(n, m);
   active.reset(n, m);
@@ -1383,7 +1383,6 @@ void InteriorPointSolver::Workspace::write_solution(const Problem& p) {
       if (shift_upper(a, i) && yu(a, i) > sh_curv(i) * tu(a, i))
         active.footstep(i, a) = BoundState::upper;
     }
-  info.objective = objective(p, solution);
   info.active_set_size = active.count();
 }
 
@@ -1451,12 +1450,15 @@ SolveStatus InteriorPointSolver::solve_impl(const Problem& problem, const Soluti
                       ? w.run_barrier(guess != nullptr)
                       : w.run_primal_dual();
   if (w.info.status != SolveStatus::solved) w.restore_best();
-  w.write_solution(problem);
+  w.write_solution();
 
-  if (s.check_kkt && w.info.status == SolveStatus::solved) {
+  if (!(s.check_kkt && w.info.status == SolveStatus::solved)) {
+    w.info.objective = objective(problem, w.solution);
+  } else {
     Weights solved_weights = problem.weights;  // the regularised problem actually solved
     if (solved_weights.acceleration == 0.0) solved_weights.acceleration = w.w_acc;
-    w.info.kkt = compute_kkt_residuals(problem, w.solution, solved_weights);
+    // The objective in the same pass (of problem.weights: the problem as posed).
+    w.info.kkt = compute_kkt_residuals(problem, w.solution, solved_weights, w.info.objective);
     const KktResiduals& r = w.info.kkt;
     // Stopped on purpose at kappa = barrier_final: complementarity is about kappa.
     const bool barrier_stop =

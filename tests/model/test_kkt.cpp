@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -383,6 +385,52 @@ TEST(Kkt, ObjectiveWithFootstepsMatchesItsDefinition) {
       f += p.footsteps[i].weight / 2 * s.footstep_shift.col(i).squaredNorm();
     EXPECT_NEAR(objective(p, s), f, 1e-12 * f) << "seed " << seed << ", m = " << m;
   }
+}
+
+// The residuals and the objective in one pass are the bits of the two calls: the residuals
+// of the given weights, the objective of the problem's own (a solver checks the regularised
+// problem it solved, and reports the objective of the one posed), with and without footstep
+// variables.
+TEST(Kkt, ResidualsWithTheObjectiveAreTheBitsOfTheTwoCalls) {
+  const auto bits = [](double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  for (unsigned seed = 1; seed <= 24; ++seed) {
+    const int m = static_cast<int>(seed % 4);  // 0: no footstep variables
+    test::RandomProblemOptions o;
+    o.samples = 1 + static_cast<int>(seed * 7 % 60);
+    o.outside = 0.3;
+    const Problem p = m == 0 ? test::random_problem(300 + seed, o)
+                             : random_footstep_problem(300 + seed, m);
+    Solution s = random_solution(p, seed);
+    if (m > 0) {
+      s.footstep_shift = 0.1 * Eigen::Matrix2Xd::Random(2, m);
+      s.footstep_multiplier = Eigen::Matrix2Xd::Random(2, m);
+    }
+    Weights w = p.weights;
+    w.acceleration = seed % 2 == 0 ? w.acceleration : 1e-3 * w.zmp;  // other weights
+    double f = -1.0;
+    const KktResiduals fused = compute_kkt_residuals(p, s, w, f);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", m = " + std::to_string(m));
+    const KktResiduals alone = compute_kkt_residuals(p, s, w);
+    const double KktResiduals::*figures[] = {
+        &KktResiduals::stationarity, &KktResiduals::dynamics, &KktResiduals::bound_violation,
+        &KktResiduals::complementarity, &KktResiduals::stationarity_relative,
+        &KktResiduals::dynamics_relative, &KktResiduals::complementarity_relative};
+    for (const auto figure : figures) EXPECT_EQ(bits(fused.*figure), bits(alone.*figure));
+    EXPECT_EQ(bits(f), bits(objective(p, s))) << f << " against " << objective(p, s);
+  }
+  // A solution of other sizes: infinite residuals and, as objective(), NaN.
+  const Problem p = test::random_problem(9, {});
+  test::RandomProblemOptions shorter;
+  shorter.samples = p.size() - 1;
+  const Solution other = random_solution(test::random_problem(10, shorter), 1);
+  ASSERT_NE(other.size(), p.size());
+  double f = 0.0;
+  EXPECT_EQ(compute_kkt_residuals(p, other, p.weights, f).dynamics, INFINITY);
+  EXPECT_TRUE(std::isnan(f));
 }
 
 // A NaN or an infinity anywhere in a solution gives infinite residuals, never small ones.

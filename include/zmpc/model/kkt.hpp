@@ -31,5 +31,10 @@ KktResiduals compute_kkt_residuals(const Problem& problem, const Solution& solut
 /// The objective f of eq. (2.1) (with (7.1) for footstep variables), constant term included;
 /// NaN when the solution's sizes do not match the problem.
 double objective(const Problem& problem, const Solution& solution);
+/// compute_kkt_residuals(problem, solution, weights) and objective(problem, solution) (with
+/// problem.weights) in one pass over the samples, the same bits as the two calls for a solution
+/// of the problem's sizes (NaN otherwise): a solver's self-check reads the solution once.
+KktResiduals compute_kkt_residuals(const Problem& problem, const Solution& solution,
+                                   const Weights& weights, double& objective);
 
 }  // namespace zmpc

@@ -681,9 +681,16 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   bool first_removal = true;  // of the multiplier check (Sec. 6, step 2.5)
   int dirty = 0;  // first block row whose factor is out of date
   for (int k = 1; k <= n; ++k) set_stage_weights(k);
+  // With no ZMP component fixed the first EQP is the unconstrained one, whose factor the
+  // Schur kernel keeps apart: on a walk it repeats from one QP to the next.
+  const auto first_fixed =
+      std::find_if(working.state.begin(), working.state.begin() + 2 * n,
+                   [](BoundState b) { return b != BoundState::free; });
+  const bool fixes_none = first_fixed == working.state.begin() + 2 * n;
   for (int iter = 0; iter < settings.max_iterations; ++iter) {
     info.iterations = iter + 1;
-    if (!schur.factor(dirty)) {
+    const bool unconstrained = iter == 0 && fixes_none;
+    if (!(unconstrained ? schur.factor_unconstrained() : schur.factor(dirty))) {
       info.message = "the Schur complement lost positive definiteness";
       return SolveStatus::numerical_failure;
     }

@@ -44,11 +44,13 @@ void add_input(Matrix6& m, int o, const SampleDynamics& d, double du) {
 void BlockTridiagonalSchur::reserve(int max_blocks) {
   const std::size_t n = static_cast<std::size_t>(max_blocks);
   stages_.resize(n);
-  rows_.resize(n);
+  for (int bank = 0; bank < 2; ++bank) {
+    banks_[bank].resize(n);
+    inputs_[bank].resize(n);
+    factored_rows_[bank] = 0;
+  }
   coupled_rows_.resize(n);
   coupled_.assign(n, 0);
-  inputs_.resize(n);
-  factored_rows_ = 0;
 }
 
 void BlockTridiagonalSchur::set_size(int n) { n_ = n; }
@@ -163,7 +165,7 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
   Pair m00 = p + du * (b1 * b1), m01 = du * (b1 * b2), m02 = du * (b1 * T);
   Pair m11 = v + du * (b2 * b2), m12 = du * (b2 * T), m22 = a + du * (T * T);
   if (i > 0) {
-    const DecoupledRow& prev = rows_[static_cast<std::size_t>(i - 1)];
+    const DecoupledRow& prev = rows()[i - 1];
     const Pair &pp = prev.w[0], &pv = prev.w[1], &pa = prev.w[2];
     const Pair* q = prev.q_next;
     m00 += pp + (T * T) * pv + (a13 * a13) * pa - q[0];
@@ -191,7 +193,7 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
       return false;
     r = Pair::Ones();
   }
-  DecoupledRow& row = rows_[static_cast<std::size_t>(i)];
+  DecoupledRow& row = rows()[i];
   row.w[0] = p, row.w[1] = v, row.w[2] = a;
   Pair* mi = row.m_inv;
   mi[0] = j00 * r, mi[1] = j01 * r, mi[2] = j02 * r;
@@ -289,14 +291,14 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
     m[0][4] = m[0][5] = m[1][3] = m[1][4] = m[1][5] = m[2][3] = m[2][4] = m[2][5] = 0.0;
   }
   if (i > 0) {  // - Q_i
-    if (coupled_[ui - 1]) {
+    if (coupled(i - 1)) {
       const double* q = coupled_rows_[ui - 1].q_next;
       ZMPC_UNROLL
       for (int r = 0; r < 6; ++r)
         ZMPC_UNROLL
         for (int c = r; c < 6; ++c) m[r][c] -= q[up(r, c)];
     } else {
-      const Pair* q = rows_[ui - 1].q_next;
+      const Pair* q = rows()[ui - 1].q_next;
       ZMPC_UNROLL
       for (int ax = 0; ax < 2; ++ax) {
         const int o = 3 * ax;
@@ -402,7 +404,7 @@ inline bool same_bits(const void* a, const void* b, std::size_t size) {
 }  // namespace
 
 bool BlockTridiagonalSchur::same_inputs(int i) const {
-  const RowInputs& in = inputs_[static_cast<std::size_t>(i)];
+  const RowInputs& in = inputs_[bank_][static_cast<std::size_t>(i)];
   if (!same_bits(&in.stage, &stage(i), sizeof(SchurStage))) return false;
   if (i + 1 == n_) return true;  // K_{i+1,i} and Q_{i+1} are not read
   const SampleDynamics& next = stage(i + 1).dynamics;
@@ -411,7 +413,7 @@ bool BlockTridiagonalSchur::same_inputs(int i) const {
 }
 
 void BlockTridiagonalSchur::record_inputs(int i) {
-  RowInputs& in = inputs_[static_cast<std::size_t>(i)];
+  RowInputs& in = inputs_[bank_][static_cast<std::size_t>(i)];
   in.stage = stage(i);
   const bool last = i + 1 == n_;
   in.next_T = last ? NAN : stage(i + 1).dynamics.T;
@@ -419,24 +421,36 @@ void BlockTridiagonalSchur::record_inputs(int i) {
 }
 
 bool BlockTridiagonalSchur::factor(int first) {
-  if (first < 0) first = 0;
+  // Back from bank 1, the rows of bank 0 are checked from the first one.
+  return factor_bank(0, bank_ == 0 ? std::max(first, 0) : 0);
+}
+
+bool BlockTridiagonalSchur::factor_unconstrained() { return factor_bank(1, 0); }
+
+bool BlockTridiagonalSchur::factor_bank(int bank, int first) {
+  bank_ = bank;
+  int& factored = factored_rows_[bank];
   // Rows whose inputs did not change since they were factored keep their factor, as long
   // as every row before them does (the factor is a recursion down the rows, eq. 5.6).
-  first = std::min(first, factored_rows_);
-  while (first < n_ && first < factored_rows_ && same_inputs(first)) ++first;
+  first = std::min(first, factored);
+  while (first < n_ && first < factored && same_inputs(first)) ++first;
   kept_rows_ = first;
-  factored_rows_ = first;
+  factored = first;
   // Rows before `first` keep their factor, and so the first coupled row if it is among them.
-  if (first == 0 || !coupled_[static_cast<std::size_t>(first - 1)]) first_coupled_ = n_;
+  if (bank == 0 && (first == 0 || !coupled(first - 1))) first_coupled_ = n_;
   for (int i = first; i < n_; ++i) {
     // Block rows up to i are x/y decoupled while no stage up to i couples them (eq. 5.4).
     const std::size_t ui = static_cast<std::size_t>(i);
-    const bool coupled_before = i > 0 && coupled_[ui - 1];
-    coupled_[ui] = coupled_before || rotated(stage(i)).zxy != 0.0;
-    if (coupled_[ui] && !coupled_before) first_coupled_ = i;
-    if (!(coupled_[ui] ? factor_coupled(i) : factor_decoupled(i))) return false;
+    const bool coupled_before = i > 0 && coupled(i - 1);
+    const bool couples = coupled_before || rotated(stage(i)).zxy != 0.0;
+    if (couples && bank != 0) return factor_bank(0, 0);  // bank 1 holds decoupled rows only
+    if (bank == 0) {
+      coupled_[ui] = couples;
+      if (couples && !coupled_before) first_coupled_ = i;
+    }
+    if (!(couples ? factor_coupled(i) : factor_decoupled(i))) return false;
     record_inputs(i);
-    factored_rows_ = i + 1;
+    factored = i + 1;
   }
   return true;
 }
@@ -445,19 +459,19 @@ bool BlockTridiagonalSchur::factor(int first) {
 // each step one 3x3 product per axis on the critical path, on the coupled rows one 6x6
 // product; no divisions.
 ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
-  const int c = first_coupled_ < n_ ? first_coupled_ : n_;
+  const int c = bank_ == 0 && first_coupled_ < n_ ? first_coupled_ : n_;
   Pair z0 = Pair::Zero(), z1 = Pair::Zero(), z2 = Pair::Zero();  // z of the previous row
   for (int i = 0; i < c; ++i) {  // forward over the decoupled rows
     double* bi = b.col(i).data();
     Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
     if (i > 0) {
-      const Pair* k = rows_[static_cast<std::size_t>(i - 1)].k;
+      const Pair* k = rows()[i - 1].k;
       y0 -= k[0] * z0 + k[1] * z1 + k[2] * z2;
       y1 -= k[3] * z0 + k[4] * z1 + k[5] * z2;
       y2 -= k[6] * z0 + k[7] * z1 + k[8] * z2;
     }
     z0 = y0, z1 = y1, z2 = y2;
-    const Pair* mi = rows_[static_cast<std::size_t>(i)].m_inv;
+    const Pair* mi = rows()[i].m_inv;
     store_pair(bi, 0, mi[0] * y0 + mi[1] * y1 + mi[2] * y2);
     store_pair(bi, 1, mi[1] * y0 + mi[3] * y1 + mi[4] * y2);
     store_pair(bi, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
@@ -469,7 +483,7 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     double* bi = b.col(i).data();
     Pair z[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
     if (i > 0 && i == c) {  // K_{c,c-1} of the last decoupled row, per axis
-      const Pair* k = rows_[ui - 1].k;
+      const Pair* k = rows()[ui - 1].k;
       const Pair y0 = k[0] * z0 + k[1] * z1 + k[2] * z2;
       const Pair y1 = k[3] * z0 + k[4] * z1 + k[5] * z2;
       const Pair y2 = k[6] * z0 + k[7] * z1 + k[8] * z2;
@@ -516,7 +530,7 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     double* bi = b.col(i).data();
     Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
     if (i + 1 < n_) {
-      const Pair* k = rows_[static_cast<std::size_t>(i)].k;
+      const Pair* k = rows()[i].k;
       y0 -= k[0] * x0 + k[3] * x1 + k[6] * x2;
       y1 -= k[1] * x0 + k[4] * x1 + k[7] * x2;
       y2 -= k[2] * x0 + k[5] * x1 + k[8] * x2;
@@ -530,12 +544,12 @@ Matrix6 BlockTridiagonalSchur::q_block(int i) const {
   Matrix6 q = Matrix6::Zero();
   if (i == 0) return q;
   const std::size_t up_row = static_cast<std::size_t>(i - 1);
-  if (coupled_[up_row]) {
+  if (coupled(i - 1)) {
     for (int r = 0; r < 6; ++r)
       for (int c = r; c < 6; ++c) q(r, c) = q(c, r) = coupled_rows_[up_row].q_next[up(r, c)];
     return q;
   }
-  const Pair* p = rows_[up_row].q_next;
+  const Pair* p = rows()[up_row].q_next;
   for (int ax = 0; ax < 2; ++ax) {
     const int o = 3 * ax;
     const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
@@ -562,7 +576,7 @@ Eigen::MatrixXd BlockTridiagonalSchur::dense_factor() const {
   Eigen::MatrixXd l = Eigen::MatrixXd::Zero(6 * n_, 6 * n_);
   for (int i = 0; i < n_; ++i) {
     const std::size_t ui = static_cast<std::size_t>(i);
-    if (coupled_[ui]) {  // L_ii = chol(M_i), M_i = S_ii - Q_i (eq. 5.12)
+    if (coupled(i)) {  // L_ii = chol(M_i), M_i = S_ii - Q_i (eq. 5.12)
       const Matrix6 m = diagonal_block(i) - q_block(i);
       const Matrix6 li = m.llt().matrixL();
       l.block<6, 6>(6 * i, 6 * i) = li;
@@ -574,7 +588,7 @@ Eigen::MatrixXd BlockTridiagonalSchur::dense_factor() const {
       }
       continue;
     }
-    const DecoupledRow& row = rows_[ui];
+    const DecoupledRow& row = rows()[ui];
     const Matrix6 m = diagonal_block(i) - q_block(i);  // M_i, block diagonal here
     for (int ax = 0; ax < 2; ++ax) {
       const Matrix3 mm = m.block<3, 3>(3 * ax, 3 * ax);

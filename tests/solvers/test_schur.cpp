@@ -248,6 +248,63 @@ TEST(Schur, DoesNotKeepARowThatFailed) {
   EXPECT_TRUE(s.dense_factor() == fresh.dense_factor());
 }
 
+// The unconstrained factor (every ZMP free: decoupled rows whatever the rotation) is kept
+// apart from factor()'s: the next solve's first EQP finds it whole, and factor() after it
+// checks its own rows from the first one, so rows made for other stages are never used.
+TEST(Schur, KeepsTheUnconstrainedFactorApart) {
+  constexpr int kN = 30;
+  std::mt19937_64 rng(79);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  const auto expect_fresh_bits = [&](const BlockTridiagonalSchur& s, const std::string& what) {
+    BlockTridiagonalSchur fresh;
+    fresh.reserve(kN);
+    fresh.set_size(s.size());
+    for (int i = 0; i < s.size(); ++i) fresh.stage(i) = s.stage(i);
+    ASSERT_TRUE(fresh.factor());
+    Matrix6X b(6, s.size());
+    for (int i = 0; i < b.size(); ++i) b.data()[i] = u(rng);
+    Matrix6X x = b, x_fresh = b;
+    s.solve(x);
+    fresh.solve(x_fresh);
+    EXPECT_TRUE(x == x_fresh) << what;
+    EXPECT_TRUE(s.dense_factor() == fresh.dense_factor()) << what;
+  };
+  BlockTridiagonalSchur s;
+  randomise(s, kN, rng, 0.4);  // fixed components, coupled rows
+  ASSERT_TRUE(s.factor());
+  const auto free_all = [&s] {
+    for (int i = 0; i < kN; ++i) s.stage(i).d_state(3) = s.stage(i).d_state(0) = 1.0 / 2000.0;
+  };
+  free_all();
+  ASSERT_TRUE(s.factor_unconstrained());
+  EXPECT_EQ(s.kept_rows(), 0);
+  expect_fresh_bits(s, "unconstrained");
+  ASSERT_TRUE(s.factor_unconstrained());
+  EXPECT_EQ(s.kept_rows(), kN) << "the same stages again";
+  expect_fresh_bits(s, "unconstrained, kept");
+  // Fix a ZMP component late: factor() must not keep its rows made for the first stages.
+  s.stage(kN - 3).d_state(0) = 0.0;
+  ASSERT_TRUE(s.factor(kN - 3));
+  EXPECT_EQ(s.kept_rows(), 0) << "bank 0 holds the factor of the first, other stages";
+  expect_fresh_bits(s, "a bound after the unconstrained factor");
+  // The next QP: the unconstrained factor is still whole, and factor() keeps its own rows.
+  s.stage(kN - 3).d_state(0) = 1.0 / 2000.0;
+  ASSERT_TRUE(s.factor_unconstrained());
+  EXPECT_EQ(s.kept_rows(), kN);
+  expect_fresh_bits(s, "unconstrained after factor()");
+  s.stage(kN - 3).d_state(0) = 0.0;
+  ASSERT_TRUE(s.factor(kN - 3));
+  EXPECT_EQ(s.kept_rows(), kN) << "factor()'s bank holds these very stages";
+  expect_fresh_bits(s, "the bound again");
+  // Stages that couple x and y go to factor()'s bank.
+  s.stage(5).d_state(3) = 1.0 / 500.0;
+  s.stage(5).cos_theta = std::cos(0.3), s.stage(5).sin_theta = std::sin(0.3);
+  ASSERT_TRUE(s.factor_unconstrained());
+  expect_fresh_bits(s, "coupled stages");
+  ASSERT_TRUE(s.factor(0));
+  EXPECT_EQ(s.kept_rows(), kN) << "the coupled factor was made in factor()'s bank";
+}
+
 // Checks of one factorisation against dense Eigen: S = E D E^T, L against a fresh LLT,
 // L L^T = S and the residual of a solve.
 void expect_matches_dense(const BlockTridiagonalSchur& s, std::mt19937_64& rng,

@@ -53,7 +53,13 @@ class BlockTridiagonalSchur {
   /// its inputs and of its predecessor's factor alone. So a walk's next QP, whose first
   /// samples repeat the previous QP's stages, refactors only from its first changed stage.
   bool factor(int first = 0);
-  /// The number of block rows the last factor() call kept (for tests and benchmarks).
+  /// The same into a second factor kept apart, for stages that fix no ZMP component (the
+  /// first EQP of a solve with no working set): that factor depends on T, h and the weights
+  /// alone, so on a walk it repeats from one QP to the next and is kept whole while factor()
+  /// keeps the one of the last working set. The next factor() call starts from the latter
+  /// again. Stages that couple x and y (an interior point's weights) go to factor(0).
+  bool factor_unconstrained();
+  /// The number of block rows the last factor call kept (for tests and benchmarks).
   int kept_rows() const { return kept_rows_; }
   /// Solves S x = b in place, b holding one 6-vector per block row (6 x N).
   void solve(Eigen::Ref<Matrix6X> b) const;
@@ -92,6 +98,8 @@ class BlockTridiagonalSchur {
   };
   bool factor_decoupled(int i);
   bool factor_coupled(int i);
+  /// factor(first) into bank 0 (any stages) or bank 1 (decoupled stages only).
+  bool factor_bank(int bank, int first);
   /// What block row i was factored from: stage i and the next stage's T and a13 (NaN for
   /// the last row, which has no K_{i+1,i}).
   struct RowInputs {
@@ -100,21 +108,28 @@ class BlockTridiagonalSchur {
   };
   bool same_inputs(int i) const;
   void record_inputs(int i);
-  /// Block rows 0..factored_rows_-1 hold the factor of the inputs recorded for them.
-  int factored_rows_ = 0;
-  int kept_rows_ = 0;
-  std::vector<RowInputs, Eigen::aligned_allocator<RowInputs>> inputs_;
   /// Q_i of block row i - 1 as a full 6x6 (tests only).
   Matrix6 q_block(int i) const;
+  /// The decoupled rows of the factor in use (bank_).
+  DecoupledRow* rows() { return banks_[bank_].data(); }
+  const DecoupledRow* rows() const { return banks_[bank_].data(); }
+  bool coupled(int i) const { return bank_ == 0 && coupled_[static_cast<std::size_t>(i)]; }
   int n_ = 0;
-  /// First coupled block row (N if none): coupling, once there, stays (eq. 5.4).
+  /// First coupled block row of bank 0 (N if none): coupling, once there, stays (eq. 5.4).
   int first_coupled_ = 0;
   std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> stages_;
-  std::vector<DecoupledRow, Eigen::aligned_allocator<DecoupledRow>> rows_;
+  /// Two factors: bank 0 of factor(), bank 1 of factor_unconstrained() (decoupled rows only);
+  /// bank_ is the one solve() uses.
+  int bank_ = 0;
+  std::vector<DecoupledRow, Eigen::aligned_allocator<DecoupledRow>> banks_[2];
   std::vector<CoupledRow, Eigen::aligned_allocator<CoupledRow>> coupled_rows_;
-  /// Whether block row i (and so every later one) couples x and y; 0 rows are factored
-  /// as two 3x3 problems, one per axis (eq. 5.4).
+  /// Whether block row i of bank 0 (and so every later one) couples x and y; 0 rows are
+  /// factored as two 3x3 problems, one per axis (eq. 5.4).
   std::vector<char> coupled_;
+  /// Per bank: rows 0..factored_rows_-1 hold the factor of the inputs recorded for them.
+  std::vector<RowInputs, Eigen::aligned_allocator<RowInputs>> inputs_[2];
+  int factored_rows_[2] = {0, 0};
+  int kept_rows_ = 0;
 };
 
 }  // namespace zmpc

@@ -403,23 +403,6 @@ inline bool same_bits(const void* a, const void* b, std::size_t size) {
 }
 }  // namespace
 
-bool BlockTridiagonalSchur::same_inputs(int i) const {
-  const RowInputs& in = inputs_[bank_][static_cast<std::size_t>(i)];
-  if (!same_bits(&in.stage, &stage(i), sizeof(SchurStage))) return false;
-  if (i + 1 == n_) return true;  // K_{i+1,i} and Q_{i+1} are not read
-  const SampleDynamics& next = stage(i + 1).dynamics;
-  return same_bits(&in.next_T, &next.T, sizeof(double)) &&
-         same_bits(&in.next_a13, &next.a13, sizeof(double));
-}
-
-void BlockTridiagonalSchur::record_inputs(int i) {
-  RowInputs& in = inputs_[bank_][static_cast<std::size_t>(i)];
-  in.stage = stage(i);
-  const bool last = i + 1 == n_;
-  in.next_T = last ? NAN : stage(i + 1).dynamics.T;
-  in.next_a13 = last ? NAN : stage(i + 1).dynamics.a13;
-}
-
 bool BlockTridiagonalSchur::factor(int first) {
   // Back from bank 1, the rows of bank 0 are checked from the first one.
   return factor_bank(0, bank_ == 0 ? std::max(first, 0) : 0);
@@ -430,29 +413,48 @@ bool BlockTridiagonalSchur::factor_unconstrained() { return factor_bank(1, 0); }
 bool BlockTridiagonalSchur::factor_bank(int bank, int first) {
   bank_ = bank;
   int& factored = factored_rows_[bank];
-  // Rows whose inputs did not change since they were factored keep their factor, as long
-  // as every row before them does (the factor is a recursion down the rows, eq. 5.6).
+  SchurStage* saved = inputs_[bank].data();
+  // Rows whose stage did not change since they were factored keep their factor, as long as
+  // every row before them does (the factor is a recursion down the rows, eq. 5.6). The last
+  // row kept also read the next stage's T and a13 (K_{i+1,i}); the last row factored may
+  // have had no next stage.
   first = std::min(first, factored);
-  while (first < n_ && first < factored && same_inputs(first)) ++first;
+  while (first < n_ && first < factored && same_bits(&saved[first], &stage(first), sizeof(SchurStage)))
+    ++first;
+  if (first > 0 && first < n_) {
+    const SampleDynamics &was = saved[first].dynamics, &is = stage(first).dynamics;
+    if (first == factored || !same_bits(&was.T, &is.T, sizeof(double)) ||
+        !same_bits(&was.a13, &is.a13, sizeof(double)))
+      --first;
+  }
   kept_rows_ = first;
   factored = first;
   // Rows before `first` keep their factor, and so the first coupled row if it is among them.
   if (bank == 0 && (first == 0 || !coupled(first - 1))) first_coupled_ = n_;
+  bool ok = true;
   for (int i = first; i < n_; ++i) {
     // Block rows up to i are x/y decoupled while no stage up to i couples them (eq. 5.4).
     const std::size_t ui = static_cast<std::size_t>(i);
     const bool coupled_before = i > 0 && coupled(i - 1);
     const bool couples = coupled_before || rotated(stage(i)).zxy != 0.0;
-    if (couples && bank != 0) return factor_bank(0, 0);  // bank 1 holds decoupled rows only
+    if (couples && bank != 0) {  // bank 1 holds decoupled rows only
+      std::copy(&stage(first), &stage(first) + (i - first), saved + first);
+      factored = i;
+      return factor_bank(0, 0);
+    }
     if (bank == 0) {
       coupled_[ui] = couples;
       if (couples && !coupled_before) first_coupled_ = i;
     }
-    if (!(couples ? factor_coupled(i) : factor_decoupled(i))) return false;
-    record_inputs(i);
+    if (!(couples ? factor_coupled(i) : factor_decoupled(i))) {
+      ok = false;
+      break;
+    }
     factored = i + 1;
   }
-  return true;
+  // The stages of the rows just factored, in one copy.
+  std::copy(&stage(first), &stage(first) + (factored - first), saved + first);
+  return ok;
 }
 
 // S x = b by S = K M K^T (K z = b, w = M^-1 z, K^T x = w; eq. 5.15): on the decoupled rows

@@ -159,7 +159,8 @@ TEST(Schur, ReuseAcrossSizesAndCoupling) {
 // factor() keeps the rows whose inputs repeat, up to the first changed one, as a walk's next
 // QP repeats the first stages of the previous one: the count it keeps follows from the change
 // (stage j's weights or rotation: rows 0..j-1; its T and h, which row j - 1 reads through
-// K_{j,j-1}: rows 0..j-2; a new size), and the factor and a solve are the bits of a fresh one.
+// K_{j,j-1}: rows 0..j-2; a smaller size: all; a larger one: all but the old last row), and
+// the factor and a solve are the bits of a fresh one.
 TEST(Schur, KeepsTheRowsWhoseInputsRepeat) {
   constexpr int kCap = 40;
   std::mt19937_64 rng(77);
@@ -172,10 +173,6 @@ TEST(Schur, KeepsTheRowsWhoseInputsRepeat) {
   ASSERT_TRUE(s.factor());
   EXPECT_EQ(s.kept_rows(), kCap) << "nothing changed";
   int n = kCap;
-  // Whether row i was last factored as the last row (without K_{i+1,i}): kept only while it
-  // is still the last one or beyond the size.
-  std::vector<bool> factored_as_last(kCap, false);
-  factored_as_last[kCap - 1] = true;
   for (int change = 0; change < 40; ++change) {
     int expected = 0;
     const int j = std::min(pick(rng), n - 1);
@@ -201,9 +198,7 @@ TEST(Schur, KeepsTheRowsWhoseInputsRepeat) {
         break;
       default: {  // a new size, the stages kept; a grown last row needs its K again
         const int next = 1 + pick(rng);
-        expected = std::min(next, n);
-        for (int i = 0; i < expected; ++i)
-          if (factored_as_last[i] && i + 1 < next) expected = i;
+        expected = next <= n ? next : n - 1;  // the old last row may have had no K
         n = next;
         s.set_size(n);
         break;
@@ -212,7 +207,6 @@ TEST(Schur, KeepsTheRowsWhoseInputsRepeat) {
     ASSERT_TRUE(s.factor());
     const std::string what = "change " + std::to_string(change) + " at " + std::to_string(j);
     EXPECT_EQ(s.kept_rows(), expected) << what;
-    for (int i = s.kept_rows(); i < n; ++i) factored_as_last[i] = i + 1 == n;
     BlockTridiagonalSchur fresh;
     fresh.reserve(n);
     fresh.set_size(n);
@@ -240,7 +234,9 @@ TEST(Schur, DoesNotKeepARowThatFailed) {
   EXPECT_EQ(s.kept_rows(), 6);
   s.stage(6).d_state = weights;  // back to the inputs of the first factor
   ASSERT_TRUE(s.factor());
-  EXPECT_EQ(s.kept_rows(), 6) << "row 6 was overwritten by the failed factor";
+  // Rows 0..5 were factored; the last of them is redone with them as the last row of a
+  // factor (which may have had no K_{i+1,i}), and row 6 is redone.
+  EXPECT_EQ(s.kept_rows(), 5);
   BlockTridiagonalSchur fresh;
   randomise(fresh, 10, rng, 0.0);
   for (int i = 0; i < 10; ++i) fresh.stage(i) = s.stage(i);

@@ -14,7 +14,6 @@
 // inverse Hessian for the variables of sample i+1 (cbar_{i+1}, 6 entries; 0 for a fixed
 // variable) and for the jerk u_i (2 entries).
 
-#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -100,14 +99,6 @@ class BlockTridiagonalSchur {
   bool factor_coupled(int i);
   /// factor(first) into bank 0 (any stages) or bank 1 (decoupled stages only).
   bool factor_bank(int bank, int first);
-  /// What block row i was factored from: stage i and the next stage's T and a13 (NaN for
-  /// the last row, which has no K_{i+1,i}).
-  struct RowInputs {
-    SchurStage stage;
-    double next_T = NAN, next_a13 = NAN;
-  };
-  bool same_inputs(int i) const;
-  void record_inputs(int i);
   /// Q_i of block row i - 1 as a full 6x6 (tests only).
   Matrix6 q_block(int i) const;
   /// The decoupled rows of the factor in use (bank_).
@@ -126,8 +117,9 @@ class BlockTridiagonalSchur {
   /// Whether block row i of bank 0 (and so every later one) couples x and y; 0 rows are
   /// factored as two 3x3 problems, one per axis (eq. 5.4).
   std::vector<char> coupled_;
-  /// Per bank: rows 0..factored_rows_-1 hold the factor of the inputs recorded for them.
-  std::vector<RowInputs, Eigen::aligned_allocator<RowInputs>> inputs_[2];
+  /// Per bank: rows 0..factored_rows_-1 hold the factor of the stages saved for them here
+  /// (row i < factored_rows_ - 1 read the T and a13 of saved stage i + 1 as well).
+  std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> inputs_[2];
   int factored_rows_[2] = {0, 0};
   int kept_rows_ = 0;
 };

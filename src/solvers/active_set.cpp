@@ -180,6 +180,7 @@ struct ActiveSetSolver::Workspace {
   // does not.
   bool cold_start = true;
   bool eqp_feasible() const;
+  bool corrected_inside = false;  // the last correction left every zbar within its bounds
   int add_violation_peaks();
   void write_solution();
 };
@@ -503,6 +504,7 @@ double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6
   Pair l0 = rows(dl.col(0).data(), 0), l1 = rows(dl.col(0).data(), 1);
   Pair l2 = rows(dl.col(0).data(), 2);  // dlambda_k
   constexpr bool kCorrect = kPass != Pass::measure, kMeasure = kPass != Pass::correct;
+  bool inside = true;
   for (int k = 1; k <= n; ++k) {
     const double cs = rot(0, k - 1), sn = rot(1, k - 1);
     const SchurStage& st = schur.stage(k - 1);
@@ -526,6 +528,10 @@ double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6
       const double* dd = st.d_state.data();
       zbar -= rows(dd, 0) * g0, x1k -= rows(dd, 1) * g1, x2k -= rows(dd, 2) * g2;
       store_rows(ck, 0, zbar), store_rows(ck, 1, x1k), store_rows(ck, 2, x2k);
+      // Within the bounds (a fixed component is on its own: D = 0 keeps it at y).
+      const double* lo = lower.col(k - 1).data();
+      const double* hi = upper.col(k - 1).data();
+      inside &= (zbar(0) >= lo[0]) & (zbar(0) <= hi[0]) & (zbar(1) >= lo[1]) & (zbar(1) <= hi[1]);
       ua -= inv_jerk * (d.b1 * l0 + d.b2 * l1 + d.T * l2);
       store_pair(uk, ua);
       l0 = n0, l1 = n1, l2 = n2;
@@ -555,6 +561,7 @@ double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6
     }
     p0 = x0k, p1 = x1k, p2 = x2k;
   }
+  if (kCorrect) corrected_inside = inside;
   // Every entry of c and uu enters rhs: a non-finite iterate is never a small defect.
   return std::isfinite(probe) ? largest : INFINITY;
 }
@@ -611,16 +618,9 @@ double ActiveSetSolver::Workspace::shift_multiplier(int c, double* scale) const 
 
 // Whether the EQP solution (cbar_next) keeps every free bound. Without footstep variables it
 // is the first iterate then, as a step from any feasible start would reach it (tau = 1).
-bool ActiveSetSolver::Workspace::eqp_feasible() const {
-  bool inside = true;
-  for (int k = 1; k <= n; ++k) {
-    const Pair v = rows(cbar_next.col(k - 1).data(), 0);  // zbar_k
-    const Pair lo = pair(lower.col(k - 1).data()), hi = pair(upper.col(k - 1).data());
-    for (int a = 0; a < 2; ++a)
-      inside &= working.at(k, a) != BoundState::free || (v(a) >= lo(a) && v(a) <= hi(a));
-  }
-  return inside;
-}
+// The last correction of cbar_next tested it (the bounds without the footstep offsets: with
+// footstep variables the start comes first, and this is not asked).
+bool ActiveSetSolver::Workspace::eqp_feasible() const { return corrected_inside; }
 
 // The working-set guess of eq. (6.3): along each axis, every run of consecutive samples whose
 // free component the EQP solution (cbar_next) puts beyond the same bound contributes its

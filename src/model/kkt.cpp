@@ -397,7 +397,6 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
   return residuals(p, s, w, &f);
 }
 
-
 double objective(const Problem& p, const Solution& s) {
   if (s.size() != p.size() || s.jerk.cols() != p.size() ||
       s.footstep_count() != p.footstep_count())

@@ -531,7 +531,8 @@ double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6
       // Within the bounds (a fixed component is on its own: D = 0 keeps it at y).
       const double* lo = lower.col(k - 1).data();
       const double* hi = upper.col(k - 1).data();
-      inside &= (zbar(0) >= lo[0]) & (zbar(0) <= hi[0]) & (zbar(1) >= lo[1]) & (zbar(1) <= hi[1]);
+      inside &= (zbar(0) >= lo[0]) & (zbar(0) <= hi[0]) & (zbar(1) >= lo[1]) &
+                (zbar(1) <= hi[1]);
       ua -= inv_jerk * (d.b1 * l0 + d.b2 * l1 + d.T * l2);
       store_pair(uk, ua);
       l0 = n0, l1 = n1, l2 = n2;

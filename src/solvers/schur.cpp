@@ -414,12 +414,14 @@ bool BlockTridiagonalSchur::factor_bank(int bank, int first) {
   bank_ = bank;
   int& factored = factored_rows_[bank];
   SchurStage* saved = inputs_[bank].data();
+  const SchurStage* current = stages_.data();
   // Rows whose stage did not change since they were factored keep their factor, as long as
   // every row before them does (the factor is a recursion down the rows, eq. 5.6). The last
   // row kept also read the next stage's T and a13 (K_{i+1,i}); the last row factored may
   // have had no next stage.
   first = std::min(first, factored);
-  while (first < n_ && first < factored && same_bits(&saved[first], &stage(first), sizeof(SchurStage)))
+  while (first < n_ && first < factored &&
+         same_bits(saved + first, current + first, sizeof(SchurStage)))
     ++first;
   if (first > 0 && first < n_) {
     const SampleDynamics &was = saved[first].dynamics, &is = stage(first).dynamics;
@@ -438,7 +440,7 @@ bool BlockTridiagonalSchur::factor_bank(int bank, int first) {
     const bool coupled_before = i > 0 && coupled(i - 1);
     const bool couples = coupled_before || rotated(stage(i)).zxy != 0.0;
     if (couples && bank != 0) {  // bank 1 holds decoupled rows only
-      std::copy(&stage(first), &stage(first) + (i - first), saved + first);
+      std::copy(current + first, current + i, saved + first);
       factored = i;
       return factor_bank(0, 0);
     }
@@ -453,7 +455,7 @@ bool BlockTridiagonalSchur::factor_bank(int bank, int first) {
     factored = i + 1;
   }
   // The stages of the rows just factored, in one copy.
-  std::copy(&stage(first), &stage(first) + (factored - first), saved + first);
+  std::copy(current + first, current + factored, saved + first);
   return ok;
 }
 

@@ -174,6 +174,8 @@ struct ActiveSetSolver::Workspace {
   // Algorithm 1 from the working set in `working`; guess: the guessed solution for the
   // feasible start (eq. 4.1), which is made only when it is needed.
   SolveStatus run(const Solution* guess);
+  // The working set of a solve: the guess where it names a finite bound, free elsewhere.
+  void set_working(const ActiveSet& guess);
   bool started = false;  // whether cbar, u hold a feasible iterate (run)
   // Whether solve() was given no working set (solve(problem), or an empty ActiveSet): a hot
   // start whose working set is empty mostly has a feasible first EQP, a cold start on a walk
@@ -181,6 +183,18 @@ struct ActiveSetSolver::Workspace {
   bool cold_start = true;
   bool eqp_feasible() const;
   bool corrected_inside = false;  // the last correction left every zbar within its bounds
+  // The deferred measure (docs/formulation.md Sec. 5.3): with the self-check on, an EQP
+  // solution's defect is measured only where the solution is used for a step, a removal or a
+  // start; the final one is measured by the self-check, whose dynamics_relative is the same
+  // figure. If a deferred measure refines the solution, the solve is redone without deferring.
+  bool defer_measure = false;
+  bool pending_measure = false;  // the defect of the EQP solution in cbar_next is not known
+  bool redo = false;             // a deferred measure changed the solution: solve again
+  int refinement_passes = 0;     // of this solve
+  bool refined_last = false;     // the previous solve refined an EQP: do not defer
+  // Measures (and refines) the pending EQP solution; true if the refinement changed it.
+  bool settle(double& defect);
+  SolveStatus inaccurate(double defect);
   int add_violation_peaks();
   void write_solution();
 };
@@ -382,6 +396,7 @@ double ActiveSetSolver::Workspace::refine_eqp(bool homogeneous, Matrix6X& c,
        ++pass) {
     schur.solve(rhs.leftCols(n));
     lam.leftCols(n) += rhs.leftCols(n);
+    ++refinement_passes;
     previous = defect;
     defect = correct_and_measure(homogeneous, c, uu, rhs);  // the defect into rhs
   }
@@ -391,6 +406,22 @@ double ActiveSetSolver::Workspace::refine_eqp(bool homogeneous, Matrix6X& c,
 // The defect of an EQP solved without measuring it, and its refinement.
 double ActiveSetSolver::Workspace::measure_eqp(Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam) {
   return refine_eqp(false, c, uu, lam, correct_and_measure<Pass::measure>(false, c, uu, rhs));
+}
+
+bool ActiveSetSolver::Workspace::settle(double& defect) {
+  pending_measure = false;
+  const int passes = refinement_passes;
+  defect = measure_eqp(cbar_next, u_next, lambda);
+  return refinement_passes != passes;
+}
+
+SolveStatus ActiveSetSolver::Workspace::inaccurate(double defect) {
+  std::snprintf(message, sizeof message,
+                "the dynamics defect %.3g exceeds accuracy_tolerance after refinement: "
+                "the problem is too ill-conditioned (horizon too long for its pendulum?)",
+                defect);
+  info.message = message;
+  return SolveStatus::numerical_failure;
 }
 
 // v = y, u = 0 and r = E y - e, the defect of the first pass of eq. (5.9). y is zero but
@@ -672,15 +703,43 @@ int ActiveSetSolver::Workspace::free_wrong_signed() {
   return first;
 }
 
+void ActiveSetSolver::Workspace::set_working(const ActiveSet& guess) {
+  // The working set: the guess where it names a finite bound, free elsewhere.
+  working.reset(n, m);
+  cold_start = guess.samples() == 0 && guess.footsteps() == 0;
+  if (guess.footsteps() == m) {
+    for (int i = 0; i < m; ++i) {
+      for (int a = 0; a < 2; ++a) {
+        const BoundState b = guess.footstep(i, a);
+        const bool finite = b == BoundState::lower   ? std::isfinite(shift_lower(a, i))
+                            : b == BoundState::upper ? std::isfinite(shift_upper(a, i))
+                                                     : false;
+        if (finite) working.footstep(i, a) = b;
+      }
+    }
+  }
+  for (int k = 1; k <= std::min(n, guess.samples()); ++k) {
+    for (int a = 0; a < 2; ++a) {
+      const BoundState b = guess.at(k, a);
+      const bool finite = b == BoundState::lower   ? std::isfinite(lower(a, k - 1))
+                          : b == BoundState::upper ? std::isfinite(upper(a, k - 1))
+                                                   : false;
+      if (finite) working.at(k, a) = b;
+    }
+  }
+}
+
 SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   const bool exact = settings.mode == ActiveSetSettings::Mode::exact;
   // With footsteps the EQP is taken around the start's shifts: start first. Without, the
   // start waits for the first EQP: a hot start's first EQP is mostly feasible already.
   started = m > 0;
+  pending_measure = false;
   if (started) feasible_start(guess);
   bool first_round = true;    // of the guess (eq. 6.3)
   bool first_removal = true;  // of the multiplier check (Sec. 6, step 2.5)
   int dirty = 0;  // first block row whose factor is out of date
+  int steps = 0;  // blocked steps taken
   for (int k = 1; k <= n; ++k) set_stage_weights(k);
   // With no ZMP component fixed the first EQP is the unconstrained one, whose factor the
   // Schur kernel keeps apart: on a walk it repeats from one QP to the next.
@@ -700,10 +759,14 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
     // A cold start's first EQP (no bound fixed) leaves the bounds on a walk, and then it only
     // names violation peaks (eq. 6.3): its defect is measured only if it is used.
     bool measured = !(guessing && m == 0 && iter == 0 && cold_start);
+    // Deferred where the solution is likely the optimum: before any step, and not the first
+    // EQP of a cold start (which leaves the bounds on a walk). Elsewhere the fused measure
+    // of solve_eqp costs less than a pass of its own.
+    pending_measure = measured && defer_measure && steps == 0 && !(iter == 0 && cold_start);
     double defect = 0.0;
     if (m == 0) {
       fill_y(nullptr);
-      defect = solve_eqp(false, cbar_next, u_next, lambda, measured);
+      defect = solve_eqp(false, cbar_next, u_next, lambda, measured && !pending_measure);
     } else if (!solve_eqp_with_footsteps(defect)) {
       info.message = "the reduced footstep system lost positive definiteness";
       return SolveStatus::numerical_failure;
@@ -714,16 +777,14 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
     bool feasible = false;
     bool guess_round = false;  // the EQP named bounds to fix: solve again
     for (;;) {
-      if (measured && !(defect <= settings.accuracy_tolerance)) {
-        std::snprintf(message, sizeof message,
-                      "the dynamics defect %.3g exceeds accuracy_tolerance after refinement: "
-                      "the problem is too ill-conditioned (horizon too long for its pendulum?)",
-                      defect);
-        info.message = message;
-        return SolveStatus::numerical_failure;
-      }
+      if (measured && !pending_measure && !(defect <= settings.accuracy_tolerance))
+        return inaccurate(defect);
       if (started) break;
       feasible = eqp_feasible();
+      if (!feasible && pending_measure) {  // used for the start: measured, then decided again
+        settle(defect);
+        continue;
+      }
       // Eq. (6.3): while no iterate exists, an EQP solution beyond the bounds only names
       // bounds to fix, its violation peaks; the EQP is solved again with them.
       if (!feasible && guessing) {
@@ -781,6 +842,10 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
           test(shift(a, i), shift_next(a, i), shift_lower(a, i), shift_upper(a, i));
       if (side != BoundState::free) block_k = 0, block_shift = c, block_side = side;
     }
+    if (pending_measure && (block_side != BoundState::free || !std::isfinite(tau))) {
+      if (settle(defect)) return redo = true, SolveStatus::not_run;  // decided on the unrefined
+      if (!(defect <= settings.accuracy_tolerance)) return inaccurate(defect);
+    }
     // Without footsteps the defect is finite only if cbar_next and u_next are; the
     // footstep step adds the sensitivities after it.
     if (!std::isfinite(tau) ||
@@ -812,7 +877,21 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
         dirty = block_k - 1;
       }
       ++info.added;
+      ++steps;
       continue;
+    }
+    if (pending_measure && exact) {  // a removal uses the solution: measured first
+      bool wrong = false;
+      for (int k = 1; k <= n && !wrong; ++k)
+        for (int a = 0; a < 2; ++a)
+          wrong |= working.at(k, a) != BoundState::free &&
+                   wrong_sign(k, a, cbar_next) > settings.multiplier_tolerance;
+      if (!wrong) {  // the optimum: the self-check measures it
+        cbar.swap(cbar_next), u.swap(u_next);
+        return SolveStatus::solved;
+      }
+      if (settle(defect)) return redo = true, SolveStatus::not_run;
+      if (!(defect <= settings.accuracy_tolerance)) return inaccurate(defect);
     }
     cbar.swap(cbar_next);  // the next EQP overwrites cbar_next and u_next whole
     u.swap(u_next);
@@ -939,42 +1018,36 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
     return w.info.status;
   }
   w.load(problem);
-  // The working set: the guess where it names a finite bound, free elsewhere.
-  w.working.reset(w.n, w.m);
-  w.cold_start = guess.samples() == 0 && guess.footsteps() == 0;
-  if (guess.footsteps() == w.m) {
-    for (int i = 0; i < w.m; ++i) {
-      for (int a = 0; a < 2; ++a) {
-        const BoundState b = guess.footstep(i, a);
-        const bool finite = b == BoundState::lower   ? std::isfinite(w.shift_lower(a, i))
-                            : b == BoundState::upper ? std::isfinite(w.shift_upper(a, i))
-                                                     : false;
-        if (finite) w.working.footstep(i, a) = b;
-      }
-    }
-  }
-  for (int k = 1; k <= std::min(w.n, guess.samples()); ++k) {
-    for (int a = 0; a < 2; ++a) {
-      const BoundState b = guess.at(k, a);
-      const bool finite = b == BoundState::lower   ? std::isfinite(w.lower(a, k - 1))
-                          : b == BoundState::upper ? std::isfinite(w.upper(a, k - 1))
-                                                   : false;
-      if (finite) w.working.at(k, a) = b;
-    }
-  }
   if (guess_solution && guess_solution->size() == 0) guess_solution = nullptr;
-  w.info.status = w.run(guess_solution);
-  if (!w.started) w.feasible_start(guess_solution);  // failed before its first iterate
-  w.write_solution();  // the last feasible iterate, whatever the status
-  if (!(w.settings.check_kkt && w.info.status == SolveStatus::solved)) {
-    w.info.objective = objective(problem, w.solution);
-  } else {
+  const double measure_bound =
+      std::min(w.settings.refinement_tolerance, w.settings.accuracy_tolerance);
+  // A second attempt only after a deferred measure refined an EQP solution (Workspace::redo):
+  // it takes the path of a solve that measures every EQP at once, to the same bits.
+  w.defer_measure = w.settings.check_kkt && w.m == 0 && !w.refined_last;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (attempt > 0) w.info = SolveInfo{}, w.defer_measure = false;
+    w.redo = false, w.refinement_passes = 0;
+    w.set_working(guess);
+    w.info.status = w.run(guess_solution);
+    if (w.redo) continue;
+    if (!w.started) w.feasible_start(guess_solution);  // failed before its first iterate
+    w.write_solution();  // the last feasible iterate, whatever the status
+    if (!(w.settings.check_kkt && w.info.status == SolveStatus::solved)) {
+      w.info.objective = objective(problem, w.solution);
+      break;
+    }
     Weights solved_weights = problem.weights;  // the regularised problem actually solved
     if (solved_weights.acceleration == 0.0)
       solved_weights.acceleration = w.regularization_weight(problem.weights);
     // The objective in the same pass (of problem.weights: the problem as posed).
     w.info.kkt = compute_kkt_residuals(problem, w.solution, solved_weights, w.info.objective);
     const KktResiduals& r = w.info.kkt;
+    // The final EQP's deferred measure: its defect is r.dynamics_relative (the same terms
+    // and scales, eq. 5.9). Above the bound a measure would have refined it, or failed.
+    if (w.pending_measure && !(r.dynamics_relative <= measure_bound)) {
+      w.redo = true;
+      continue;
+    }
     const double worst = w.settings.mode == ActiveSetSettings::Mode::exact
                              ? r.max_relative()
                              : std::max({r.stationarity_relative, r.dynamics_relative,
@@ -988,7 +1061,9 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
       w.info.message = w.message;
       w.info.status = SolveStatus::numerical_failure;
     }
+    break;
   }
+  w.refined_last = w.refinement_passes > 0;
   w.info.solve_time_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   return w.info.status;

@@ -438,6 +438,79 @@ TEST(ActiveSet, ColdStartMeasuresAFirstEqpThatIsUsed) {
   }
 }
 
+// The self-check measures the optimum's dynamics defect for the solver (deferred measure,
+// docs/formulation.md Sec. 5.3): with it on, every result is the bits of a solve without it,
+// which measures every EQP at once. Cold starts, the optimum's set, a wrong set, in both
+// modes; one solver object per setting, so that each solve follows others (refined_last).
+// Then with a refinement tolerance that every EQP exceeds, on fresh solvers: every deferred
+// measure refines, and the solve is redone (in the iterations, or after the self-check).
+void expect_same_solve(ActiveSetSolver& with, ActiveSetSolver& without, const Problem& p,
+                       const ActiveSet& guess, std::uint64_t seed) {
+  const SolveStatus sw = with.solve(p, guess), so = without.solve(p, guess);
+  ASSERT_EQ(sw, so) << seed;
+  const Solution &a = with.solution(), &b = without.solution();
+  EXPECT_TRUE(a.state == b.state) << seed;
+  EXPECT_TRUE(a.jerk == b.jerk) << seed;
+  EXPECT_TRUE(a.dynamics_multiplier == b.dynamics_multiplier) << seed;
+  EXPECT_TRUE(a.bound_multiplier == b.bound_multiplier) << seed;
+  EXPECT_EQ(with.info().iterations, without.info().iterations) << seed;
+  EXPECT_EQ(with.info().added, without.info().added) << seed;
+  EXPECT_EQ(with.info().removed, without.info().removed) << seed;
+  EXPECT_EQ(with.info().objective, without.info().objective) << seed;
+  if (sw == SolveStatus::solved) {  // the approximate mode's multipliers may have either sign
+    const KktResiduals& r = with.info().kkt;
+    const bool exact = with.settings().mode == ActiveSetSettings::Mode::exact;
+    EXPECT_LT(exact ? r.max_relative() : r.stationarity_relative, kKktTolerance) << seed;
+  }
+}
+
+// The optimum's working set, and one with a third of its samples toggled (wrong).
+std::pair<ActiveSet, ActiveSet> optimum_and_wrong_sets(const Problem& p, ActiveSetSolver& s) {
+  EXPECT_EQ(s.solve(p), SolveStatus::solved);
+  ActiveSet wrong = s.active_set();
+  for (int k = 1; k <= p.size(); k += 3)
+    for (int a = 0; a < 2; ++a)
+      wrong.at(k, a) = wrong.at(k, a) == BoundState::free ? BoundState::lower : BoundState::free;
+  return {s.active_set(), wrong};
+}
+
+TEST(ActiveSet, TheSelfCheckDoesNotChangeTheResult) {
+  int compared = 0;
+  const ActiveSet none;
+  for (const ActiveSetSettings::Mode mode :
+       {ActiveSetSettings::Mode::exact, ActiveSetSettings::Mode::approximate}) {
+    ActiveSetSettings checked, unchecked;
+    checked.mode = unchecked.mode = mode;
+    unchecked.check_kkt = false;
+    ActiveSetSolver with(300, checked), without(300, unchecked), reference(300);
+    std::uint64_t seed = 700;
+    for (const Case& c : cases()) {
+      for (int r = 0; r < 3; ++r, ++seed) {
+        const Problem p = test::random_problem(seed, c.options);
+        const auto [optimum, wrong] = optimum_and_wrong_sets(p, reference);
+        for (const ActiveSet* g : {&none, &optimum, &wrong}) {
+          expect_same_solve(with, without, p, *g, seed);
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * 36 * 3 * 3);
+  ActiveSetSettings refine_all, refine_all_unchecked;
+  refine_all.refinement_tolerance = refine_all_unchecked.refinement_tolerance = 1e-300;
+  refine_all_unchecked.check_kkt = false;
+  std::uint64_t seed = 800;
+  for (const Case& c : cases()) {
+    const Problem p = test::random_problem(seed++, c.options);
+    ActiveSetSolver reference(c.samples);
+    const auto [optimum, wrong] = optimum_and_wrong_sets(p, reference);
+    for (const ActiveSet* g : {&none, &optimum, &wrong}) {
+      ActiveSetSolver with(c.samples, refine_all), without(c.samples, refine_all_unchecked);
+      expect_same_solve(with, without, p, *g, seed);
+    }
+  }
+}
+
 TEST(ActiveSet, BadInputIsAStatusWithAMessage) {
   ActiveSetSolver solver(10);
   Problem p = test::random_problem(1, {});

@@ -47,6 +47,27 @@ TEST(NoAllocation, ActiveSetSolveColdAndHot) {
   EXPECT_EQ(test::allocation_count() - before, 0);
 }
 
+// A refinement tolerance that every EQP exceeds: the first solve of a solver defers the
+// measure of its EQPs, each one refines, and the solve is done again (ActiveSetSettings::
+// check_kkt, docs/formulation.md Sec. 5.3). Capacity N: the solution is sized already.
+TEST(NoAllocation, ActiveSetSolveDoneAgain) {
+  test::RandomProblemOptions o;
+  o.samples = 75;
+  o.outside = 0.3;
+  const Problem p = test::random_problem(13, o);
+  ActiveSetSolver reference(o.samples);
+  ASSERT_EQ(reference.solve(p), SolveStatus::solved);
+  const ActiveSet optimum = reference.active_set(), none;
+  ActiveSetSettings settings;
+  settings.refinement_tolerance = 1e-300;
+  for (const ActiveSet* guess : {&optimum, &none}) {
+    ActiveSetSolver solver(o.samples, settings);
+    const long before = test::allocation_count();
+    EXPECT_EQ(solver.solve(p, *guess), SolveStatus::solved);
+    EXPECT_EQ(test::allocation_count() - before, 0);
+  }
+}
+
 TEST(NoAllocation, InteriorPointSolveColdAndWarm) {
   test::RandomProblemOptions o;
   o.samples = 75;

@@ -37,6 +37,8 @@ struct ActiveSetSettings {
   /// (compute_kkt_residuals, O(N)); above this (max_relative) the status is
   /// numerical_failure. Not checked when check_kkt is false or in approximate mode
   /// (whose multipliers may have either sign by design: only stationarity is checked).
+  /// The results are the same bits either way: with the check on, it also measures the
+  /// final EQP's dynamics defect for the solver (docs/formulation.md 5.3).
   bool check_kkt = true;
   /// Exact mode, no footstep variables: while the EQP solutions leave the bounds before a
   /// first iterate exists, each one adds its violation peaks to the working set, the

@@ -38,7 +38,8 @@ struct ActiveSetSettings {
   /// numerical_failure. Not checked when check_kkt is false or in approximate mode
   /// (whose multipliers may have either sign by design: only stationarity is checked).
   /// The results are the same bits either way: with the check on, it also measures the
-  /// final EQP's dynamics defect for the solver (docs/formulation.md 5.3).
+  /// final EQP's dynamics defect for the solver, and a solve whose final EQP needed refining
+  /// is done again, up to 2 * max_iterations EQPs in all (rare; docs/formulation.md 5.3).
   bool check_kkt = true;
   /// Exact mode, no footstep variables: while the EQP solutions leave the bounds before a
   /// first iterate exists, each one adds its violation peaks to the working set, the

@@ -1,7 +1,9 @@
 // The exact active-set solver on seeded random walking problems: KKT conditions recomputed
 // from the problem, agreement with an independent dense reference, the paper's approximate
-// mode, hot start, limits and bad input.
+// mode, hot start, the self-check's deferred measure, limits and bad input.
 #include <cmath>
+#include <cstdint>
+#include <utility>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -501,7 +503,7 @@ TEST(ActiveSet, TheSelfCheckDoesNotChangeTheResult) {
   refine_all_unchecked.check_kkt = false;
   std::uint64_t seed = 800;
   for (const Case& c : cases()) {
-    const Problem p = test::random_problem(seed++, c.options);
+    const Problem p = test::random_problem(++seed, c.options);
     ActiveSetSolver reference(c.samples);
     const auto [optimum, wrong] = optimum_and_wrong_sets(p, reference);
     for (const ActiveSet* g : {&none, &optimum, &wrong}) {

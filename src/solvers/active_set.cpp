@@ -186,10 +186,10 @@ struct ActiveSetSolver::Workspace {
   // The deferred measure (docs/formulation.md Sec. 5.3): with the self-check on, an EQP
   // solution's defect is measured only where the solution is used for a step, a removal or a
   // start; the final one is measured by the self-check, whose dynamics_relative is the same
-  // figure. If a deferred measure refines the solution, the solve is redone without deferring.
+  // figure. If a deferred measure refines the solution, run() returns not_run and the solve
+  // is done again without deferring.
   bool defer_measure = false;
   bool pending_measure = false;  // the defect of the EQP solution in cbar_next is not known
-  bool redo = false;             // a deferred measure changed the solution: solve again
   int refinement_passes = 0;     // of this solve
   bool refined_last = false;     // the previous solve refined an EQP: do not defer
   // Measures (and refines) the pending EQP solution; true if the refinement changed it.
@@ -704,7 +704,6 @@ int ActiveSetSolver::Workspace::free_wrong_signed() {
 }
 
 void ActiveSetSolver::Workspace::set_working(const ActiveSet& guess) {
-  // The working set: the guess where it names a finite bound, free elsewhere.
   working.reset(n, m);
   cold_start = guess.samples() == 0 && guess.footsteps() == 0;
   if (guess.footsteps() == m) {
@@ -843,7 +842,7 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
       if (side != BoundState::free) block_k = 0, block_shift = c, block_side = side;
     }
     if (pending_measure && (block_side != BoundState::free || !std::isfinite(tau))) {
-      if (settle(defect)) return redo = true, SolveStatus::not_run;  // decided on the unrefined
+      if (settle(defect)) return SolveStatus::not_run;  // decided on the unrefined: again
       if (!(defect <= settings.accuracy_tolerance)) return inaccurate(defect);
     }
     // Without footsteps the defect is finite only if cbar_next and u_next are; the
@@ -890,7 +889,7 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
         cbar.swap(cbar_next), u.swap(u_next);
         return SolveStatus::solved;
       }
-      if (settle(defect)) return redo = true, SolveStatus::not_run;
+      if (settle(defect)) return SolveStatus::not_run;
       if (!(defect <= settings.accuracy_tolerance)) return inaccurate(defect);
     }
     cbar.swap(cbar_next);  // the next EQP overwrites cbar_next and u_next whole
@@ -1021,15 +1020,15 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
   if (guess_solution && guess_solution->size() == 0) guess_solution = nullptr;
   const double measure_bound =
       std::min(w.settings.refinement_tolerance, w.settings.accuracy_tolerance);
-  // A second attempt only after a deferred measure refined an EQP solution (Workspace::redo):
+  // A second attempt only after a deferred measure refined an EQP solution (run: not_run):
   // it takes the path of a solve that measures every EQP at once, to the same bits.
   w.defer_measure = w.settings.check_kkt && w.m == 0 && !w.refined_last;
   for (int attempt = 0; attempt < 2; ++attempt) {
     if (attempt > 0) w.info = SolveInfo{}, w.defer_measure = false;
-    w.redo = false, w.refinement_passes = 0;
+    w.refinement_passes = 0;
     w.set_working(guess);
     w.info.status = w.run(guess_solution);
-    if (w.redo) continue;
+    if (w.info.status == SolveStatus::not_run) continue;
     if (!w.started) w.feasible_start(guess_solution);  // failed before its first iterate
     w.write_solution();  // the last feasible iterate, whatever the status
     if (!(w.settings.check_kkt && w.info.status == SolveStatus::solved)) {
@@ -1045,7 +1044,6 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
     // The final EQP's deferred measure: its defect is r.dynamics_relative (the same terms
     // and scales, eq. 5.9). Above the bound a measure would have refined it, or failed.
     if (w.pending_measure && !(r.dynamics_relative <= measure_bound)) {
-      w.redo = true;
       continue;
     }
     const double worst = w.settings.mode == ActiveSetSettings::Mode::exact

@@ -32,7 +32,7 @@ Problem solver_problem(const std::uint8_t* data, std::size_t size);
 }
 
 /// Findings reported to the owners of the code and not fixed yet (docs/robustness.md,
-/// Sec. 3.3), each with its minimised reproducer in fuzz/regressions/<target>/: a failed
+/// Sec. 3), each with its minimised reproducer in fuzz/regressions/<target>/: a failed
 /// check that matches one (target prefix and check text) is printed once and does not
 /// abort, so that fuzzing goes on looking for new ones. ZMPC_FUZZ_STRICT=1 (the
 /// regression replay) makes them abort again. Delete an entry once its fix has landed.

@@ -98,6 +98,9 @@ std::string solve_json(const py::object& problem_obj, const std::string& solver,
     throw py::value_error("guess_violation_peaks: solver '" + std::string(entry.name) +
                           "' has no cold-start guess");
   const Problem problem = problem_of(problem_obj);
+  // A size no solver can be built for: the reader's message, as `zmpc solve` gives it (the
+  // size is check_problem's first test). Other faults are the solver's invalid_problem.
+  if (problem.size() == 0 || problem.size() > ProblemLimits{}.max_samples) validate(problem);
   py::gil_scoped_release release;
   SolverRun run;
   entry.solve(problem, options, run);

@@ -173,6 +173,22 @@ Problem make_problem(const py::object& T, const py::object& h, const py::object&
   return p;
 }
 
+/// The footstep variables each sample's shares name exist: the sums over them (support_shift,
+/// eq. 7.1) would read past the variables otherwise. ValueError naming the entry.
+void check_footstep_indices(const Problem& p) {
+  const int m = p.footstep_count();
+  for (int k = 0; k < p.size(); ++k)
+    for (int j = 0; j < kMaxFootstepsPerSample; ++j) {
+      const auto& shares = p.preview[static_cast<std::size_t>(k)].footsteps;
+      const int i = shares[static_cast<std::size_t>(j)].index;
+      if (i >= m)
+        throw py::value_error("footstep_index[" + std::to_string(k) + ", " + std::to_string(j) +
+                              "] = " + std::to_string(i) +
+                              ": must be -1 (none) or index a footstep variable (the problem "
+                              "has " + std::to_string(m) + ")");
+    }
+}
+
 void check_sizes(const Problem& p, const Solution& s) {
   if (s.size() != p.size() || s.jerk.cols() != p.size() ||
       s.dynamics_multiplier.cols() != p.size() || s.bound_multiplier.cols() != p.size())
@@ -183,6 +199,7 @@ void check_sizes(const Problem& p, const Solution& s) {
     throw py::value_error("solution: has " + std::to_string(s.footstep_shift.cols()) +
                           " footstep shifts, the problem has " +
                           std::to_string(p.footstep_count()) + " footstep variables");
+  check_footstep_indices(p);
 }
 
 /// A 2 x m matrix of a Solution (column i: footstep i) as an (m, 2) array, and back.
@@ -467,6 +484,7 @@ the values (the solvers report a bad problem as status invalid_problem).)doc")
           [](const Problem& p, const py::object& shifts) {
             Eigen::Matrix<double, 2, Eigen::Dynamic> s;
             numpy_to_samples<2>(shifts, p.footstep_count(), "shifts", s);
+            check_footstep_indices(p);
             py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}});
             double* d = out.mutable_data();
             for (int k = 1; k <= p.size(); ++k) {
@@ -617,7 +635,8 @@ com(problem) gives the (N, 2) CoM c = z + h cddot. Arrays are copies; assigning 
       },
       py::arg("problem"), py::arg("solution"), py::arg("weights") = py::none(),
       "The KKT residuals of any solution of any problem, from the problem data alone "
-      "(with other weights than problem.weights if given). ValueError if the sizes differ.");
+      "(with other weights than problem.weights if given). ValueError if the sizes differ or a "
+      "footstep index names no variable.");
   m.def(
       "objective",
       [](const Problem& p, const Solution& s) {

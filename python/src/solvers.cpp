@@ -312,11 +312,16 @@ problem is status invalid_problem with info.message, never an exception.)doc");
           field_set(&DenseSettings::dependence_tolerance, "DenseSettings.dependence_tolerance"))
       .def_property("refinement_steps", field_get(&DenseSettings::refinement_steps),
                     field_set(&DenseSettings::refinement_steps, "DenseSettings.refinement_steps"))
+      .def_property("check_kkt", field_get(&DenseSettings::check_kkt),
+                    field_set(&DenseSettings::check_kkt, "DenseSettings.check_kkt"))
+      .def_property("kkt_tolerance", field_get(&DenseSettings::kkt_tolerance),
+                    field_set(&DenseSettings::kkt_tolerance, "DenseSettings.kkt_tolerance"))
       .def("validate", &DenseSettings::validate,
            "Raises ValueError naming the field and its value.")
       .def("__repr__", [](py::handle self) {
         return repr_fields(self, {"max_iterations", "feasibility_tolerance",
-                                  "dependence_tolerance", "refinement_steps"});
+                                  "dependence_tolerance", "refinement_steps", "check_kkt",
+                                  "kkt_tolerance"});
       });
 
   py::class_<DenseInfo>(m, "DenseInfo", "Per-phase wall times of the last DenseSolver.solve().")

@@ -237,6 +237,18 @@ py::array_t<double> corners_array(const Rectangle& r) {
   return out;
 }
 
+/// A WalkPlan method of one footstep index, i checked first (IndexError naming it).
+template <typename R>
+auto footstep_query(R (WalkPlan::*method)(int) const, const char* name) {
+  return [method, name](const WalkPlan& plan, int i) {
+    const int n = static_cast<int>(plan.footsteps().size());
+    if (i < 0 || i >= n)
+      throw py::index_error(std::string(name) + ": i = " + std::to_string(i) +
+                            ": must lie in [0, " + std::to_string(n) + ") (the footsteps)");
+    return (plan.*method)(i);
+  };
+}
+
 }  // namespace
 
 void bind_walking(py::module_& parent) {
@@ -389,9 +401,12 @@ void bind_walking(py::module_& parent) {
       .def("phase_at", &WalkPlan::phase_at, py::arg("t"))
       .def("support", py::overload_cast<Tick>(&WalkPlan::support, py::const_), py::arg("t"),
            "The ZMP support rectangle (safety margin applied) at t.")
-      .def("foot_rectangle", &WalkPlan::foot_rectangle, py::arg("i"))
-      .def("landing", &WalkPlan::landing, py::arg("i"))
-      .def("lift_off", &WalkPlan::lift_off, py::arg("i"));
+      .def("foot_rectangle", footstep_query(&WalkPlan::foot_rectangle, "foot_rectangle"),
+           py::arg("i"), "The full foot rectangle (no margin) of footstep i.")
+      .def("landing", footstep_query(&WalkPlan::landing, "landing"), py::arg("i"),
+           "When footstep i lands (0 for the first two).")
+      .def("lift_off", footstep_query(&WalkPlan::lift_off, "lift_off"), py::arg("i"),
+           "When footstep i lifts off (end for the last two).");
 
   py::class_<FootstepGenerator>(m, "FootstepGenerator",
                                 "Regular footsteps (docs/walking.md, Sec. 2.1).")

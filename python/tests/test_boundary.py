@@ -11,7 +11,7 @@ import pytest
 
 import zmpc
 from zmpc import walking
-from conftest import PROBLEMS, SCENARIOS, random_problem
+from conftest import PROBLEMS, SCENARIOS, random_problem, straight_walk
 
 SOLVERS = [("as", lambda n: zmpc.ActiveSetSolver(n)), ("dense", lambda n: zmpc.DenseSolver(n))]
 if zmpc.HAVE_INTERIOR_POINT:
@@ -336,3 +336,93 @@ def test_a_scenario_changed_in_code_is_still_checked_by_the_simulation():
     with pytest.raises(ValueError) as e:
         walking.simulate(sc)
     assert "\n" not in str(e.value) and "samples" in str(e.value), str(e.value)
+
+
+# ---- indices and values that would read or write past what they name -----------------------
+
+def with_footsteps(count):
+    p = straight_walk(10)
+    p.footsteps = [zmpc.FootstepVariable() for _ in range(count)]
+    return p
+
+
+@pytest.mark.parametrize("count,index", [(0, 0), (2, 2), (2, 7), (1, 10 ** 8)])
+def test_footstep_indices_naming_no_variable_are_refused(count, index):
+    # support_shift, compute_kkt_residuals and objective sum over the named variables: an
+    # index past them was a read out of bounds (garbage, or a segfault).
+    p = with_footsteps(count)
+    index_array = np.full((len(p), 2), -1)
+    index_array[3, 1] = index
+    p.footstep_index = index_array
+    p.footstep_share = np.where(index_array >= 0, 0.5, 0.0)
+    s = zmpc.Solution(len(p), footsteps=count)
+    part = "footstep_index[3, 1] = %d" % index
+    one_line_error(ValueError, lambda: p.support_shift(np.zeros((count, 2))), part)
+    one_line_error(ValueError, lambda: zmpc.compute_kkt_residuals(p, s), part)
+    one_line_error(ValueError, lambda: zmpc.objective(p, s), part)
+
+
+@pytest.mark.parametrize("method", ["foot_rectangle", "landing", "lift_off"])
+@pytest.mark.parametrize("i", [-1, 12, -10 ** 8, 10 ** 8])
+def test_plan_footstep_indices_are_checked(method, i):
+    plan = walking.load_scenario(SCENARIOS / "straight.yaml").plan()
+    assert len(plan.footsteps) == 12
+    one_line_error(IndexError, lambda: getattr(plan, method)(i), "%s: i = %d" % (method, i),
+                   "[0, 12)")
+    getattr(plan, method)(11)  # the last one is fine
+
+
+def test_solve_of_an_empty_problem_gives_the_readers_message():
+    p = zmpc.Problem(T=np.zeros(0), h=0.08, theta=0, zmp_ref=np.zeros((0, 2)),
+                     zmp_min=(-1, -1), zmp_max=(1, 1))
+    for solver in zmpc.available_solvers():
+        one_line_error(ValueError, lambda: zmpc.solve(p, solver=solver),
+                       "preview.size = 0: the preview needs at least one sample")
+
+
+@pytest.mark.parametrize("field,value,name", [
+    ("T", math.nan, "preview[4].T = nan"), ("h", math.inf, "preview[4].h = inf"),
+    ("zmp_ref", math.nan, "preview[4].zmp_ref.x = nan"),
+    ("zmp_min", math.nan, "preview[4].zmp_min.x = nan")])
+def test_problems_json_cannot_hold_are_not_written(field, value, name):
+    # JSON has no NaN: written as null it read back as another problem, or not at all.
+    p = straight_walk(10)
+    values = getattr(p, field)
+    values[4] = value  # (N,) or, a row, (N, 2)
+    if values.ndim == 2:
+        values[4, 1] = 0.0
+    setattr(p, field, values)
+    one_line_error(ValueError, lambda: p.to_json(), name, "not finite")
+    one_line_error(ValueError, lambda: p.to_dict(), name, "not finite")
+
+
+def test_an_infinite_bound_is_still_written_as_null():
+    p = straight_walk(3)
+    p.zmp_min = np.full((3, 2), -math.inf)
+    assert zmpc.Problem.from_json(p.to_json()).to_json() == p.to_json()
+    assert p.to_dict()["preview"][0]["zmp_min"] == [None, None]
+
+
+@pytest.mark.parametrize("height", [math.nan, -1.0, 0.0, math.inf])
+def test_a_height_profile_must_be_positive_and_finite(height):
+    one_line_error(ValueError, lambda: walking.HeightProfile(height),
+                   "height must be positive and finite")
+
+
+def test_dense_settings_bind_the_self_check():
+    s = zmpc.DenseSettings(check_kkt=False, kkt_tolerance=1e-8)
+    assert s.check_kkt is False and s.kkt_tolerance == 1e-8
+    assert "kkt_tolerance" in repr(s)
+    assert zmpc.DenseSolver(10, s).settings.kkt_tolerance == 1e-8
+
+
+@pytest.mark.parametrize("change,field", [
+    (lambda sc: setattr(sc.weights, "zmp", math.nan), "weights.zmp"),
+    (lambda sc: setattr(sc.weights, "jerk", -1.0), "weights.jerk"),
+    (lambda sc: setattr(sc.fall, "margin", math.nan), "fall.margin"),
+    (lambda sc: setattr(sc.robot, "com_height", math.inf), "robot.com_height")])
+def test_a_scenario_changed_in_code_gets_the_readers_ranges(change, field):
+    # Before: a walk of invalid QPs reported as a fall, or a NaN fall test ("FELL").
+    sc = walking.load_scenario(SCENARIOS / "straight.yaml")
+    change(sc)
+    one_line_error(ValueError, lambda: walking.simulate(sc), "scenario: " + field + " = ")

@@ -78,10 +78,12 @@ def solve(problem, solver="as", mode=None, max_iterations=None, guess_violation_
     problem: the JSON problem of `zmpc solve` as a dict (json.load) or a JSON string, or a
         zmpc.Problem, or an os.PathLike naming a problem file. A dict or string is read
         strictly (docs/io.md): ValueError with the reader's message otherwise.
-    solver: "as" (ActiveSetSolver, default settings, cold start) or "dense"
-        (DenseSolver), the names of `zmpc solve --solver`.
-    mode: for "as", "exact" (default) or "approximate" (--mode).
-    max_iterations: the iteration limit (--max-iterations), for "as".
+    solver: "as" (ActiveSetSolver, default settings, cold start), "ip"
+        (InteriorPointSolver) or "dense" (DenseSolver), the names of `zmpc solve --solver`
+        (available_solvers()).
+    mode: for "as", "exact" (default) or "approximate"; for "ip", "primal-dual" (default)
+        or "barrier" (--mode).
+    max_iterations: the iteration limit (--max-iterations), for "as" and "ip".
     guess_violation_peaks: False is --no-guess, for "as": one bound per iteration from the
         feasible start instead of the violation-peak guess (the same optimum).
 

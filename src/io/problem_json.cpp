@@ -432,14 +432,27 @@ Problem problem_from_document(const json& doc) {
 
 ordered_json pair(const Vector2& v) { return ordered_json::array({v.x(), v.y()}); }
 
-/// Bounds: infinite components as null (finite ones and nan unchanged, nan dumps as null).
-ordered_json bound_pair(const Vector2& v) {
+/// A number of the problem as written: JSON has no NaN or infinity (nlohmann would write
+/// null, which reads back as another problem or not at all), so the writer refuses them,
+/// naming the field as the reader does.
+double finite(double v, const std::string& field) {
+  if (!std::isfinite(v))
+    throw std::invalid_argument(field + " = " + format_number(v) +
+                                ": not finite, JSON cannot hold it");
+  return v;
+}
+ordered_json finite_pair(const Vector2& v, const std::string& field) {
+  return ordered_json::array({finite(v.x(), field + ".x"), finite(v.y(), field + ".y")});
+}
+
+/// Bounds: infinite components as null (unbounded), NaN refused.
+ordered_json bound_pair(const Vector2& v, const std::string& field) {
   ordered_json a = ordered_json::array();
   for (int i = 0; i < 2; ++i) {
     if (std::isinf(v(i)))
       a.push_back(nullptr);
     else
-      a.push_back(v(i));
+      a.push_back(finite(v(i), field + (i == 0 ? ".x" : ".y")));
   }
   return a;
 }
@@ -537,34 +550,47 @@ Problem read_problem_file(const std::string& path, const ProblemLimits& limits) 
 
 std::string problem_to_json(const Problem& p, int indent) {
   ordered_json doc;
-  doc["weights"] = {{"zmp", p.weights.zmp},
-                    {"velocity", p.weights.velocity},
-                    {"acceleration", p.weights.acceleration},
-                    {"jerk", p.weights.jerk}};
-  doc["initial_state"] = {{"h", p.initial.h},
-                          {"zmp", pair(p.initial.zmp)},
-                          {"velocity", pair(p.initial.velocity)},
-                          {"acceleration", pair(p.initial.acceleration)}};
+  const Weights& w = p.weights;
+  doc["weights"] = {{"zmp", finite(w.zmp, "weights.zmp")},
+                    {"velocity", finite(w.velocity, "weights.velocity")},
+                    {"acceleration", finite(w.acceleration, "weights.acceleration")},
+                    {"jerk", finite(w.jerk, "weights.jerk")}};
+  const InitialState& s0 = p.initial;
+  doc["initial_state"] = {{"h", finite(s0.h, "initial_state.h")},
+                          {"zmp", finite_pair(s0.zmp, "initial_state.zmp")},
+                          {"velocity", finite_pair(s0.velocity, "initial_state.velocity")},
+                          {"acceleration",
+                           finite_pair(s0.acceleration, "initial_state.acceleration")}};
   if (p.footstep_count() > 0) {
     ordered_json footsteps = ordered_json::array();
-    for (const FootstepVariable& f : p.footsteps)
-      footsteps.push_back({{"weight", f.weight},
-                           {"theta", f.theta},
-                           {"shift_min", bound_pair(f.shift_min)},
-                           {"shift_max", bound_pair(f.shift_max)}});
+    for (int i = 0; i < p.footstep_count(); ++i) {
+      const FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
+      const std::string at = "footsteps[" + std::to_string(i) + "].";
+      footsteps.push_back({{"weight", finite(f.weight, at + "weight")},
+                           {"theta", finite(f.theta, at + "theta")},
+                           {"shift_min", bound_pair(f.shift_min, at + "shift_min")},
+                           {"shift_max", bound_pair(f.shift_max, at + "shift_max")}});
+    }
     doc["footsteps"] = std::move(footsteps);
   }
   ordered_json preview = ordered_json::array();
-  for (const PreviewSample& s : p.preview) {
-    ordered_json sample = {{"T", s.T},
-                           {"h", s.h},
-                           {"theta", s.theta},
-                           {"zmp_ref", pair(s.zmp_ref)},
-                           {"zmp_min", bound_pair(s.zmp_min)},
-                           {"zmp_max", bound_pair(s.zmp_max)}};
+  for (int k = 0; k < p.size(); ++k) {
+    const PreviewSample& s = p.preview[static_cast<std::size_t>(k)];
+    const std::string at = "preview[" + std::to_string(k) + "].";
+    ordered_json sample = {{"T", finite(s.T, at + "T")},
+                           {"h", finite(s.h, at + "h")},
+                           {"theta", finite(s.theta, at + "theta")},
+                           {"zmp_ref", finite_pair(s.zmp_ref, at + "zmp_ref")},
+                           {"zmp_min", bound_pair(s.zmp_min, at + "zmp_min")},
+                           {"zmp_max", bound_pair(s.zmp_max, at + "zmp_max")}};
     ordered_json shares = ordered_json::array();
-    for (const FootstepShare& f : s.footsteps)
-      if (f.index >= 0) shares.push_back({{"index", f.index}, {"share", f.share}});
+    for (int j = 0; j < kMaxFootstepsPerSample; ++j) {
+      const FootstepShare& f = s.footsteps[static_cast<std::size_t>(j)];
+      if (f.index >= 0)
+        shares.push_back(
+            {{"index", f.index},
+             {"share", finite(f.share, at + "footsteps[" + std::to_string(j) + "].share")}});
+    }
     if (!shares.empty()) sample["footsteps"] = std::move(shares);
     preview.push_back(std::move(sample));
   }

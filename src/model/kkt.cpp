@@ -141,7 +141,9 @@ double state_stationarity_scale(const Weights& w, const double* x, const Pair& r
   const Pair n0 = rows(ln, 0).abs(), n1 = rows(ln, 1).abs(), n2 = rows(ln, 2).abs();
   Pair scale = max3(n0, next.T * n0 + n1, next.a13.abs() * n0 + next.T * n1 + n2);
   scale = scale.max(pair(mu).abs());
-  scale = scale.max((w.zmp * rows(x, 0) - w.zmp * ref).abs()).max(rows(l, 0).abs());
+  // w_zmp z_k and w_zmp zref_k apart (the terms summed): far from the origin their rounding,
+  // not their difference, sets what the residual can reach.
+  scale = scale.max((w.zmp * rows(x, 0)).abs()).max((w.zmp * ref).abs()).max(rows(l, 0).abs());
   scale = scale.max((w.velocity * rows(x, 1)).abs()).max(rows(l, 1).abs());
   scale = scale.max((w.acceleration * rows(x, 2)).abs()).max(rows(l, 2).abs());
   return fold_max(1.0, scale);
@@ -244,7 +246,10 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
     if (kShifts) {
       const Pair e = w_zmp * (x0k - pair(q.zmp_ref.data()) - shift);
       const Pair t = rot.apply(mu) - e;
-      const double e_max = max_of(e.abs()), mu_max = max_of(mu.abs());
+      // The terms' magnitude: w_zmp e_k and, as in the scale of (2.5), w_zmp z_k and the
+      // moved reference apart (e_k is their rounded difference).
+      const double e_max = max_of(e.abs().max((w_zmp * x0k).abs()).max((w_zmp * ref).abs()));
+      const double mu_max = max_of(mu.abs());
       for (const FootstepShare& f : q.footsteps) {
         if (f.index < 0) continue;
         FootstepRows& g = feet[f.index];
@@ -343,6 +348,16 @@ double sample_objective(const Problem& p, const Solution& s, const FootstepRows*
   return f;
 }
 
+// Every share of a sample names no footstep (index < 0) or one of the problem's m > 0
+// variables: the sums of eq. (7.1)-(7.3) read only those (check_problem reports the rest).
+bool shares_in_range(const Problem& p) {
+  const int m = p.footstep_count();
+  for (const PreviewSample& q : p.preview)
+    for (const FootstepShare& f : q.footsteps)
+      if (f.index >= m) return false;
+  return true;
+}
+
 // compute_kkt_residuals, and with `f` the objective as objective() computes it.
 KktResiduals residuals(const Problem& p, const Solution& s, const Weights& w, double* f) {
   KktResiduals r;
@@ -350,10 +365,11 @@ KktResiduals residuals(const Problem& p, const Solution& s, const Weights& w, do
   const int footsteps = p.footstep_count();
   if (s.size() != n || s.jerk.cols() != n || s.dynamics_multiplier.cols() != n ||
       s.bound_multiplier.cols() != n || s.footstep_shift.cols() != footsteps ||
-      s.footstep_multiplier.cols() != footsteps) {
+      s.footstep_multiplier.cols() != footsteps || (footsteps > 0 && !shares_in_range(p))) {
     r.stationarity = r.dynamics = r.bound_violation = r.complementarity = INFINITY;
     r.stationarity_relative = r.dynamics_relative = r.complementarity_relative = INFINITY;
     if (f) *f = std::nan("");  // as objective(): the solution does not belong to the problem
+                               // (or the problem names footsteps it does not have)
     return r;
   }
   // std::max drops NaN: every residual is also summed into `probe`, so that a NaN or an
@@ -399,8 +415,9 @@ KktResiduals compute_kkt_residuals(const Problem& p, const Solution& s, const We
 
 double objective(const Problem& p, const Solution& s) {
   if (s.size() != p.size() || s.jerk.cols() != p.size() ||
-      s.footstep_count() != p.footstep_count())
-    return std::nan("");  // the solution does not belong to this problem
+      s.footstep_count() != p.footstep_count() ||
+      (p.footstep_count() > 0 && !shares_in_range(p)))
+    return std::nan("");  // the solution does not belong to this problem, or a bad index
   if (p.footstep_count() == 0) return sample_objective<false>(p, s, nullptr);
   FootstepRows feet[kMaxFootstepVariables];  // Delta r_i once, not per sample
   footstep_rows(p, s, feet);

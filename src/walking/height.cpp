@@ -12,13 +12,17 @@ HeightProfile::HeightProfile(std::vector<Knot> knots, Interpolation interpolatio
   if (knots_.empty()) throw std::invalid_argument("height profile: no knots");
   for (std::size_t i = 0; i < knots_.size(); ++i) {
     if (!(std::isfinite(knots_[i].z) && knots_[i].z > 0.0))
-      throw std::invalid_argument("height knot " + std::to_string(i) +
+      throw std::invalid_argument("height knot " + std::to_string(i) + ": z = " +
+                                  std::to_string(knots_[i].z) +
                                   ": height must be positive and finite");
     if (i > 0 && knots_[i].t <= knots_[i - 1].t)
       throw std::invalid_argument("height knot " + std::to_string(i) +
                                   ": times must increase strictly");
   }
 }
+
+HeightProfile::HeightProfile(double constant)
+    : HeightProfile({{0, constant}}, Interpolation::smooth) {}
 
 double HeightProfile::at(Tick t) const {
   if (t <= knots_.front().t) return knots_.front().z;

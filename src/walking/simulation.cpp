@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace zmpc::walking {
 namespace {
@@ -66,6 +68,36 @@ bool finite(const Solution& s) {
   return s.jerk.allFinite() && s.state.allFinite();
 }
 
+// The values of a scenario that no other part checks, in the ranges load_scenario allows: a
+// scenario built or changed in code (the Python bindings) gets the same one-line refusal
+// instead of a walk of invalid QPs or a NaN fall test. std::invalid_argument.
+void check_in_range(double v, double lo, double hi, const std::string& field) {
+  if (!(v >= lo && v <= hi))  // NaN fails too
+    throw std::invalid_argument("scenario: " + field + " = " + std::to_string(v) +
+                                ": must lie in [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+}
+const Scenario& checked(const Scenario& sc) {
+  const double kMaxWeight = ProblemLimits{}.max_weight;  // as the reader
+  check_in_range(sc.weights.zmp, 1e-300, kMaxWeight, "weights.zmp");
+  check_in_range(sc.weights.velocity, 1e-300, kMaxWeight, "weights.velocity");
+  check_in_range(sc.weights.acceleration, 0.0, kMaxWeight, "weights.acceleration");
+  check_in_range(sc.weights.jerk, 1e-300, kMaxWeight, "weights.jerk");
+  check_in_range(sc.robot.com_height, 0.01, 10.0, "robot.com_height");
+  if (sc.robot.mass != 0.0) check_in_range(sc.robot.mass, 1e-3, 1e6, "robot.mass");
+  check_in_range(sc.fall.margin, 0.0, 100.0, "fall.margin");
+  if (sc.fall.stop_after < 0)
+    throw std::invalid_argument("scenario: fall.stop_after = " +
+                                std::to_string(sc.fall.stop_after) + ": must be >= 0");
+  for (std::size_t i = 0; i < sc.disturbances.size(); ++i) {
+    const Vector2& v = sc.disturbances[i].delta_velocity;
+    const std::string at = "disturbances[" + std::to_string(i) + "].delta_velocity";
+    check_in_range(v.x(), -100.0, 100.0, at + ".x");
+    check_in_range(v.y(), -100.0, 100.0, at + ".y");
+  }
+  return sc;
+}
+
 }  // namespace
 
 const char* to_string(Applied applied) {
@@ -89,7 +121,7 @@ double fall_region_distance(const WalkPlan& plan, Tick t, const Vector2& p) {
 }
 
 WalkSimulation::WalkSimulation(const Scenario& scenario)
-    : scenario_(scenario),
+    : scenario_(checked(scenario)),
       adaptation_(scenario.adaptation.enabled),
       planned_(scenario.plan()),
       reference_(planned_),

@@ -11,6 +11,7 @@
 
 #include "random_problem.hpp"
 #include "zmpc/model/kkt.hpp"
+#include "zmpc/solvers/active_set.hpp"
 
 namespace zmpc {
 namespace {
@@ -66,7 +67,10 @@ KktResiduals reference_residuals(const Problem& p, const Solution& s) {
     }
     const Vector2 mu = s.bound_multiplier.col(k - 1);
     const Vector6 st = grad - lambda + coupling - rbar * mu;
-    const double st_scale = std::max({1.0, grad.cwiseAbs().maxCoeff(),
+    // Q x_k and q_k = -w_zmp (zref_k + shift_k) are terms of their own (not their sum).
+    const Vector2 moved_ref = w.zmp * (q.zmp_ref + shift);
+    const double st_scale = std::max({1.0, q_diag.cwiseProduct(x).cwiseAbs().maxCoeff(),
+                                      moved_ref.cwiseAbs().maxCoeff(),
                                       lambda.cwiseAbs().maxCoeff(),
                                       coupling_scale.maxCoeff(), mu.cwiseAbs().maxCoeff()});
     r.stationarity = std::max(r.stationarity, st.cwiseAbs().maxCoeff());
@@ -251,8 +255,13 @@ void add_reference_footstep_rows(const Problem& p, const Solution& s, KktResidua
         const Vector2 mu = s.bound_multiplier.col(k - 1);
         const Eigen::Matrix2d r_k = Eigen::Rotation2Dd(q.theta).matrix();
         sum += share.share * r_i.transpose() * (r_k * mu - w_zmp * e);
-        terms = std::max({terms, share.share * (w_zmp * e).cwiseAbs().maxCoeff(),
-                          share.share * mu.cwiseAbs().maxCoeff()});
+        // w_zmp e_k and, apart, the terms it is the difference of (w_zmp z_k, the moved
+        // reference).
+        const Vector2 moved = w_zmp * (q.zmp_ref + p.support_shift(k, s.footstep_shift));
+        const double e_terms = std::max({(w_zmp * e).cwiseAbs().maxCoeff(),
+                                         (w_zmp * s.zmp(k)).cwiseAbs().maxCoeff(),
+                                         moved.cwiseAbs().maxCoeff()});
+        terms = std::max({terms, share.share * e_terms, share.share * mu.cwiseAbs().maxCoeff()});
       }
     }
     const Vector2 si = s.footstep_shift.col(i), nu = s.footstep_multiplier.col(i);
@@ -450,6 +459,68 @@ TEST(Kkt, NonFiniteSolutionsGiveInfiniteResiduals) {
         const KktResiduals r = compute_kkt_residuals(p, s);
         EXPECT_EQ(r.max_relative(), INFINITY) << "field " << field << " sample " << k << " " << bad;
       }
+    }
+  }
+}
+
+// A share naming a footstep variable the problem does not have (check_problem refuses it):
+// the footstep sums would read past the variables. Infinite figures and a NaN objective,
+// as for a solution of other sizes, and no read out of bounds (the sanitizer build).
+TEST(Kkt, ShareIndicesOutOfRangeGiveInfiniteResiduals) {
+  const int m = 3;
+  Problem p = random_footstep_problem(7, m);
+  ASSERT_TRUE(check_problem(p).ok) << check_problem(p).message;
+  Solution s = random_solution(p, 7);
+  s.footstep_shift = 0.1 * Eigen::Matrix2Xd::Random(2, m);
+  s.footstep_multiplier = Eigen::Matrix2Xd::Random(2, m);
+  ASSERT_TRUE(std::isfinite(compute_kkt_residuals(p, s).max_relative()));
+  ASSERT_TRUE(std::isfinite(objective(p, s)));
+  for (const int bad : {m, m + 1, kMaxFootstepVariables, 100000000}) {
+    for (const int k : {0, p.size() - 1}) {
+      Problem q = p;
+      q.preview[k].footsteps[1] = FootstepShare{bad, 0.5};
+      ASSERT_FALSE(check_problem(q).ok);
+      double f = 0.0;
+      EXPECT_EQ(compute_kkt_residuals(q, s).max_relative(), INFINITY) << bad << " at " << k;
+      EXPECT_EQ(compute_kkt_residuals(q, s, q.weights, f).stationarity, INFINITY);
+      EXPECT_TRUE(std::isnan(f));
+      EXPECT_TRUE(std::isnan(objective(q, s))) << bad << " at " << k;
+    }
+  }
+}
+
+// The relative figures are backward errors, so moving a problem and its solution across the
+// plane (every ZMP, reference and bound by the same offset) leaves them at rounding level:
+// the terms w_zmp z_k and w_zmp zref_k are measured apart, not by their difference (which
+// stays small while their rounding grows with the offset). With the difference as the
+// yardstick the stationarity read 3e-11 at 10 km and 4e-10 at 100 km on this walk.
+TEST(Kkt, FiguresDoNotGrowWithTheDistanceFromTheOrigin) {
+  const Problem base = test::straight_walk(75);
+  ActiveSetSolver at_origin(base.size());
+  ASSERT_EQ(at_origin.solve(base), SolveStatus::solved);
+  for (const double offset : {0.0, 1e3, 1e4, 1e5}) {
+    for (const double theta : {0.0, 0.7}) {
+      Problem p = base;
+      const Vector2 o(offset * std::cos(theta), offset * std::sin(theta));
+      p.initial.zmp += o;
+      for (PreviewSample& q : p.preview) {
+        q.zmp_ref += o;
+        const Eigen::Rotation2Dd r(q.theta);
+        const Vector2 local = r.inverse() * o;  // the rectangle moves in its own frame
+        q.zmp_min += local, q.zmp_max += local;
+      }
+      // The optimum moves with the problem: the solution at the origin, its ZMPs moved
+      // (rounded once per entry).
+      Solution s = at_origin.solution();
+      for (int k = 1; k <= p.size(); ++k) s.state(0, k - 1) += o.x(), s.state(3, k - 1) += o.y();
+      const KktResiduals r = compute_kkt_residuals(p, s);
+      SCOPED_TRACE("offset " + std::to_string(offset) + ", theta " + std::to_string(theta));
+      EXPECT_LT(r.stationarity_relative, 1e-12);
+      EXPECT_LT(r.dynamics_relative, 1e-12);
+      // And the solver's self-check of its own result there (it failed some walk QPs).
+      ActiveSetSolver moved(p.size());
+      EXPECT_EQ(moved.solve(p), SolveStatus::solved) << moved.info().message;
+      EXPECT_LT(moved.info().kkt.stationarity_relative, 1e-12);
     }
   }
 }

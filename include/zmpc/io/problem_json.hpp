@@ -57,7 +57,8 @@ Problem read_problem_file(const std::string& path, const ProblemLimits& limits =
 
 /// The problem as JSON text that problem_from_json reads back exactly (doubles are written
 /// with the shortest representation that round-trips; infinite bounds as null).
-/// indent < 0 writes one line.
+/// indent < 0 writes one line. Throws std::invalid_argument naming the field for a NaN, or an
+/// infinity other than a bound's, which JSON cannot hold.
 std::string problem_to_json(const Problem& problem, int indent = 2);
 
 /// The solution file:

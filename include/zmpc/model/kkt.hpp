@@ -23,13 +23,15 @@ struct KktResiduals {
   double max_relative() const;
 };
 
+/// Infinite figures when the solution's sizes do not match the problem, or when a sample's
+/// footstep share indexes a variable the problem does not have (index >= footstep_count()).
 KktResiduals compute_kkt_residuals(const Problem& problem, const Solution& solution);
 /// The same with other weights than problem.weights (a solver checking the regularised
 /// problem it actually solved).
 KktResiduals compute_kkt_residuals(const Problem& problem, const Solution& solution,
                                    const Weights& weights);
 /// The objective f of eq. (2.1) (with (7.1) for footstep variables), constant term included;
-/// NaN when the solution's sizes do not match the problem.
+/// NaN when the solution's sizes do not match the problem or a share's index is out of range.
 double objective(const Problem& problem, const Solution& solution);
 /// compute_kkt_residuals(problem, solution, weights) and objective(problem, solution) (with
 /// problem.weights) in one pass over the samples, the same bits as the two calls for a solution

@@ -100,6 +100,7 @@ struct Problem {
   int size() const { return static_cast<int>(preview.size()); }
   int footstep_count() const { return static_cast<int>(footsteps.size()); }
   /// sum_i a_i Delta r_i for sample k (1..N), world frame, for shifts s (column i: s_i).
+  /// Requires every share index of sample k below footstep_count() (check_problem).
   template <typename Shifts>
   Vector2 support_shift(int k, const Shifts& s) const {
     Vector2 d = Vector2::Zero();

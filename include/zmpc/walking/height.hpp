@@ -19,7 +19,8 @@ class HeightProfile {
   };
 
   HeightProfile() = default;
-  explicit HeightProfile(double constant) : knots_{{0, constant}} {}
+  /// A constant height, positive and finite (else throws std::invalid_argument).
+  explicit HeightProfile(double constant);
   /// Knots with strictly increasing times and positive finite heights (else throws
   /// std::invalid_argument); constant before the first and after the last.
   HeightProfile(std::vector<Knot> knots, Interpolation interpolation);

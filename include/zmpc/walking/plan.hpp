@@ -116,7 +116,8 @@ class WalkPlan {
   /// The interpolation fraction s of `phase` at t (clamped to the phase): the support is
   /// the rectangle between footsteps `from` and `to` at s, (W3.1); 0 in single support.
   double fraction(int phase, Tick t) const;
-  /// The full foot rectangle (no margin) of footstep i.
+  /// The full foot rectangle (no margin) of footstep i (0 <= i < footsteps().size(), as
+  /// for landing and lift_off).
   Rectangle foot_rectangle(int i) const;
   Contacts contacts(Tick t) const;
   /// When footstep i is on the ground: [landing, lift-off) (the last two: until end()).

@@ -83,6 +83,8 @@ struct WalkSummary {
 class WalkSimulation {
  public:
   /// The CoM starts at rest over the centre of the initial support. Allocates everything.
+  /// Throws std::invalid_argument for weights, robot, fall or disturbance values outside the
+  /// ranges load_scenario accepts (a scenario built or changed in code).
   explicit WalkSimulation(const Scenario& scenario);
 
   Tick now() const { return now_; }

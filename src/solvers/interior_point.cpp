@@ -68,6 +68,16 @@ constexpr double kOneSidedOffset = 0.01;
 constexpr double kLostFeasibility = 1e-4;
 // Bound on the decreases of kappa without a Newton step in between (a bounded loop).
 constexpr int kMaxBarrierDecreases = 1000;
+// The bounded start (eq. IP.27) replaces the centre start (IP.15) when the latter's states
+// or jerks exceed this many times the scale of the problem's data: the unstable pendulum
+// driven by the centre path (states growing like exp(sqrt(g / h) t)) then makes Newton steps
+// from it cancel to rounding noise (N = 100, T = 0.1 s: 1e47).
+constexpr double kStartGrowth = 1e6;
+// The bounded start fixes a violating ZMP component this fraction of its rectangle's width
+// inside (kOneSidedOffset for a one-sided bound), and accepts a free one at least that far
+// inside; at most this many EQP solves (a bounded loop; each adds at least one fixed bound).
+constexpr double kStartMargin = 0.05;
+constexpr int kMaxStartRounds = 30;
 // Cold start of a shift whose range has 0 on (or near) a bound: this fraction of the width
 // inside (eq. IP.26).
 constexpr double kShiftStartFraction = 0.05;
@@ -141,6 +151,8 @@ struct InteriorPointSolver::Workspace {
   Matrix6X rd, rp;  // r_d on cbar (eq. IP.3) and r_p = E v - e (eq. IP.4)
   Eigen::Matrix2Xd rdu, mu0;  // r_d on u; the estimated bound multipliers (eq. IP.14)
   Eigen::Matrix2Xd gz;        // G of (IP.6) on zbar (w_zmp + z/s), for the border
+  Eigen::Matrix2Xd start_fix;  // the bounded start (eq. IP.27): 0 free, else w fixed there
+  Eigen::Matrix2Xd start_fixed;  // 1 where start_fix holds a fixed value
   // Newton right-hand side r~ (eq. IP.7) and the step.
   Matrix6X rt;
   Eigen::Matrix2Xd rtu, dsl, dsu, dzl, dzu, dsl_aff, dsu_aff, dzl_aff, dzu_aff;
@@ -187,7 +199,8 @@ struct InteriorPointSolver::Workspace {
       : settings(s), capacity(cap), footstep_capacity(footsteps) {
     for (Eigen::Matrix2Xd* mat :
          {&rot, &lower, &upper, &has_lower, &has_upper, &ref, &u, &zl, &zu, &sl, &su, &rdu,
-          &mu0, &gz, &rtu, &dsl, &dsu, &dzl, &dzu, &dsl_aff, &dsu_aff, &dzl_aff, &dzu_aff,
+          &mu0, &gz, &start_fix, &start_fixed, &rtu, &dsl, &dsu, &dzl, &dzu, &dsl_aff, &dsu_aff,
+          &dzl_aff, &dzu_aff,
           &best_u, &best_zl, &best_zu, &best_sl, &best_su, &off})
       mat->setZero(2, cap);
     for (Matrix6X* mat : {&cbar, &lambda, &rd, &rp, &rt, &best_cbar, &best_lambda})
@@ -255,7 +268,9 @@ struct InteriorPointSolver::Workspace {
     for (int j = 0; j < n; ++j) off.col(j) = shift_offset(j, sh);
   }
   void start(const Solution* guess);
-  void start_multipliers(const Solution* guess);
+  double start_growth() const;
+  bool bounded_start();
+  void start_multipliers(const Solution* guess, bool estimated);
   bool start_is_feasible();
   double gradient_scale() const;
   // A guessed coordinate is used when finite and within the problem's max_abs_coordinate
@@ -433,6 +448,121 @@ void InteriorPointSolver::Workspace::start(const Solution* guess) {
   }
 }
 
+// How far the centre start (eq. IP.15) has run away: its largest state or jerk over the
+// scale of the problem's data (1, the initial state, the finite bounds, the reference).
+double InteriorPointSolver::Workspace::start_growth() const {
+  double data = max2(1.0, x0.cwiseAbs().maxCoeff());
+  double v = 0.0;
+  for (int j = 0; j < n; ++j) {
+    for (int a = 0; a < 2; ++a) {
+      data = max2(data, std::fabs(ref(a, j)) + std::fabs(off(a, j)));
+      if (finite_lower(a, j)) data = max2(data, std::fabs(lower(a, j)) + std::fabs(off(a, j)));
+      if (finite_upper(a, j)) data = max2(data, std::fabs(upper(a, j)) + std::fabs(off(a, j)));
+      v = max2(v, std::fabs(u(a, j)));
+    }
+    for (int i = 0; i < 6; ++i) v = max2(v, std::fabs(cbar(i, j)));
+  }
+  return std::isfinite(v) ? v / data : INFINITY;
+}
+
+// The bounded start (eq. IP.27), for previews where the centre path makes the CoM diverge:
+// the minimiser of the equality-constrained QP (the bounds dropped) with some ZMP
+// components fixed inside their rectangles, as the active set's first EQPs (eq. 6.3): while
+// a free component is less than the margin inside (kStartMargin of the width; kOneSidedOffset
+// for a one-sided bound), the farthest of each run of consecutive such samples is fixed at
+// the margin on its side and the EQP solved again. Each EQP is one factorisation of S with
+// D = 0 on the fixed components (as in eq. IP.14) and one Newton step (eq. IP.8, refined as
+// IP.13) from a base point v = 0 except the fixed ZMP values, lambda = 0: every quantity is
+// of the size of the solution, which stays bounded (the objective penalises a diverging
+// CoM). The result is strictly inside every bound (s = w - l exactly), on the dynamics to
+// rounding (r_p is not exactly 0: a forward recursion of the jerks would diverge again),
+// and its multipliers are those of eq. IP.14 at this point: lambda of the last EQP, and
+// mu = (r_d)_zbar, nonzero on the fixed components only. The shifts keep their start
+// (eq. IP.26). False (the centre start is kept) if the rounds run out or S fails.
+bool InteriorPointSolver::Workspace::bounded_start() {
+  start_fix.leftCols(n).setZero();
+  start_fixed.leftCols(n).setZero();
+  zl.leftCols(n).setZero();
+  zu.leftCols(n).setZero();
+  yl.leftCols(m).setZero();
+  yu.leftCols(m).setZero();
+  // The margin inside (a, j)'s lower (side 0) or upper (side 1) bound.
+  const auto margin = [&](int a, int j) {
+    return finite_lower(a, j) && finite_upper(a, j)
+               ? kStartMargin * (upper(a, j) - lower(a, j))
+               : max2(kOneSidedOffset, 1e-9 * std::fabs(finite_lower(a, j) ? lower(a, j)
+                                                                           : upper(a, j)));
+  };
+  for (int round = 0; round < kMaxStartRounds; ++round) {
+    // The base point: 0, the fixed components at their values (w + off), lambda = 0.
+    cbar.leftCols(n).setZero();
+    u.leftCols(n).setZero();
+    lambda.leftCols(n).setZero();
+    for (int j = 0; j < n; ++j)
+      for (int a = 0; a < 2; ++a)
+        if (start_fixed(a, j) > 0.0) cbar(3 * a, j) = start_fix(a, j) + off(a, j);
+    residuals();
+    for (int j = 0; j < n; ++j) {
+      Vector6& d = schur.stage(j).d_state;
+      for (int a = 0; a < 2; ++a) {
+        d(3 * a) = start_fixed(a, j) > 0.0 ? 0.0 : 1.0 / w_zmp;
+        d(3 * a + 1) = 1.0 / w_vel;
+        d(3 * a + 2) = 1.0 / w_acc;
+      }
+    }
+    ++info.iterations;  // one factorisation
+    if (!schur.factor()) return false;
+    rt.leftCols(n) = rd.leftCols(n);
+    rtu.leftCols(n) = rdu.leftCols(n);
+    newton(step);
+    refine_newton(step, false);
+    cbar.leftCols(n) += step.v.leftCols(n);
+    u.leftCols(n) += step.u.leftCols(n);
+    lambda.leftCols(n) += step.lam.leftCols(n);
+    if (!(cbar.leftCols(n).allFinite() && u.leftCols(n).allFinite() &&
+          lambda.leftCols(n).allFinite()))
+      return false;
+    // Violation peaks of the free components (eq. 6.3 with the margin), per axis.
+    bool added = false;
+    for (int a = 0; a < 2; ++a) {
+      int peak = -1, side = 0;
+      double farthest = 0.0;
+      for (int j = 0; j <= n; ++j) {
+        int s = 0;  // 1: too near (or beyond) the lower bound, 2: the upper
+        double beyond = 0.0;
+        if (j < n && start_fixed(a, j) == 0.0) {
+          const double w = cbar(3 * a, j) - off(a, j), e = margin(a, j);
+          if (finite_lower(a, j) && w < lower(a, j) + e) s = 1, beyond = lower(a, j) + e - w;
+          else if (finite_upper(a, j) && w > upper(a, j) - e)
+            s = 2, beyond = w - (upper(a, j) - e);
+        }
+        if (peak >= 0 && s != side) {  // the run ends at j - 1
+          start_fixed(a, peak) = 1.0;
+          start_fix(a, peak) = side == 1 ? lower(a, peak) + margin(a, peak)
+                                         : upper(a, peak) - margin(a, peak);
+          added = true;
+          peak = -1;
+        }
+        if (s == 0) continue;
+        if (peak < 0 || beyond > farthest) peak = j, side = s, farthest = beyond;
+      }
+    }
+    if (added) continue;
+    // Strictly inside: the slacks, exactly w - l and u - w; the multipliers (eq. IP.14).
+    residuals();
+    for (int j = 0; j < n; ++j)
+      for (int a = 0; a < 2; ++a) {
+        const double w = cbar(3 * a, j) - off(a, j);
+        sl(a, j) = finite_lower(a, j) ? w - lower(a, j) : INFINITY;
+        su(a, j) = finite_upper(a, j) ? upper(a, j) - w : INFINITY;
+        mu0(a, j) = rd(3 * a, j);
+      }
+    nu0.leftCols(m) = rs.leftCols(m);
+    return mu0.leftCols(n).allFinite() && nu0.leftCols(m).allFinite();
+  }
+  return false;
+}
+
 // Starting multipliers. Cold: lambda, mu and nu estimated at the start (eq. IP.14). Warm:
 // the guess's (zero past its columns; nu when its footstep count is the problem's). Then
 // z_l = max(mu, 0), z_u = max(-mu, 0) on top of a floor c w_zmp s, so that
@@ -442,12 +572,14 @@ void InteriorPointSolver::Workspace::start(const Solution* guess) {
 // A guessed multiplier that is not finite is 0; one above gradient_scale() / eps (its
 // rounding alone would exceed every gradient term of the objective at the start) makes the
 // whole set untrustworthy: the multipliers are then estimated as for a cold start.
-void InteriorPointSolver::Workspace::start_multipliers(const Solution* guess) {
-  lambda.leftCols(n).setZero();
-  mu0.leftCols(n).setZero();
-  nu0.leftCols(m).setZero();
+void InteriorPointSolver::Workspace::start_multipliers(const Solution* guess, bool estimated) {
   double c = settings.initial_complementarity;
-  bool estimate = guess == nullptr;
+  bool estimate = guess == nullptr && !estimated;
+  if (!estimated) {
+    lambda.leftCols(n).setZero();
+    mu0.leftCols(n).setZero();
+    nu0.leftCols(m).setZero();
+  }
   if (guess != nullptr) {
     c *= settings.warm_start_complementarity;
     const double limit = gradient_scale() / kEpsilon;
@@ -1443,7 +1575,17 @@ SolveStatus InteriorPointSolver::solve_impl(const Problem& problem, const Soluti
     guess = nullptr;
     w.start(nullptr);
   }
-  w.start_multipliers(guess);
+  // A centre start that the unstable pendulum has driven far beyond the problem's scale is
+  // replaced by the bounded start (eq. IP.27), which also gives the multipliers (IP.14).
+  bool estimated = false;
+  if (guess == nullptr && w.start_growth() > kStartGrowth) {
+    // Kept only if it meets the dynamics and the bounds (the iteration_limit promise):
+    // else (S failed, the rounds ran out, or its EQP lost the dynamics to rounding) the
+    // centre start after all.
+    estimated = w.bounded_start() && w.start_is_feasible();
+    if (!estimated) w.start(nullptr);
+  }
+  w.start_multipliers(guess, estimated);
   w.best_merit = INFINITY;
   w.best_feasible = false;
   w.info.status = s.method == InteriorPointSettings::Method::barrier

@@ -491,24 +491,48 @@ TEST(InteriorPoint, FastPresetIsLooserAndShorter) {
 }
 
 // An 8 s preview (N = 20, T = 0.4 s): from the rectangle centres the states of the start
-// reach 1e12 (the pendulum is unstable). The primal-dual method solves it; the barrier
-// method, whose steps must keep the dynamics, loses them to rounding and must say so rather
-// than return a wrong point as solved (docs/interior_point.md, Sec. 4).
+// reach 1e12 (the pendulum is unstable). Before the bounded start (eq. IP.27) the barrier
+// method, whose steps must keep the dynamics, lost them to rounding (numerical_failure);
+// now both methods start from a bounded point and solve it (2 Newton steps each).
 TEST(InteriorPoint, LongPreviewIsSolvedOrReportedNeverWrong) {
   const Problem p = test::straight_walk(20, 4, 0.15, 0.1, 0.4, 0);
   const double exact = exact_objective(p);
-  InteriorPointSolver pd(20);
-  ASSERT_EQ(pd.solve(p), SolveStatus::solved) << pd.info().message;
-  EXPECT_LT(compute_kkt_residuals(p, pd.solution()).max_relative(), kKktTolerance);
-  expect_relative_near(pd.info().objective, exact, kObjectiveTolerance, "primal-dual");
-  InteriorPointSolver barrier(20, InteriorPointSettings::paper_barrier());
-  const SolveStatus status = barrier.solve(p);
-  if (status == SolveStatus::solved) {
-    EXPECT_LT(compute_kkt_residuals(p, barrier.solution()).max_relative(), kKktTolerance);
-  } else {
-    EXPECT_EQ(status, SolveStatus::numerical_failure);
-    EXPECT_NE(std::string(barrier.info().message).find("dynamics"), std::string::npos);
-    EXPECT_TRUE(barrier.solution().state.allFinite());
+  for (Method method : {Method::primal_dual, Method::barrier}) {
+    InteriorPointSolver solver(20, settings_for(method));
+    ASSERT_EQ(solver.solve(p), SolveStatus::solved)
+        << name(method) << ": " << solver.info().message;
+    EXPECT_LT(compute_kkt_residuals(p, solver.solution()).max_relative(), kKktTolerance);
+    expect_relative_near(solver.info().objective, exact, kObjectiveTolerance, name(method));
+  }
+}
+
+// Long previews (2 s to 60 s) at several sampling periods: from the rectangle centres the
+// unstable pendulum drives the states of the start to 1e47 and beyond (N = 100, T = 0.1 s),
+// where every Newton step is rounding noise (before: numerical_failure after 2 steps for
+// N >= 53 at T = 0.1 s). The start is then the equality-constrained minimiser with its
+// violated ZMP components fixed inside (docs/interior_point.md, eq. IP.27): both methods
+// must reach the tight tolerance, recomputed from the problem, and the active set's optimum.
+TEST(InteriorPoint, LongPreviewsAreSolvedFromABoundedStart) {
+  for (const double T : {0.02, 0.05, 0.1, 0.2}) {
+    const int per_step = static_cast<int>(std::lround(0.8 / T));
+    for (const int n : {60, 100, 200, 300}) {
+      if (n * T < 2.0) continue;  // short previews: the centre start is well scaled
+      const Problem p = test::straight_walk(n, per_step, 0.1, 0.1, T);
+      ActiveSetSettings as_settings;
+      as_settings.max_iterations = 100000;
+      ActiveSetSolver as(n, as_settings);
+      ASSERT_EQ(as.solve(p), SolveStatus::solved) << "T " << T << " n " << n;
+      ASSERT_LT(compute_kkt_residuals(p, as.solution()).max_relative(), kKktTolerance);
+      for (Method method : {Method::primal_dual, Method::barrier}) {
+        const std::string what =
+            std::string(name(method)) + " T " + std::to_string(T) + " n " + std::to_string(n);
+        InteriorPointSolver solver(n, settings_for(method));
+        ASSERT_EQ(solver.solve(p), SolveStatus::solved) << what << ": " << solver.info().message;
+        EXPECT_LE(compute_kkt_residuals(p, solver.solution()).max_relative(), kKktTolerance)
+            << what;
+        expect_relative_near(solver.info().objective, as.info().objective, 1e-9, what);
+      }
+    }
   }
 }
 

@@ -88,6 +88,23 @@ TEST(NoAllocation, InteriorPointSolveColdAndWarm) {
   }
 }
 
+// A long preview (10 s, T = 0.1 s), whose cold start is the bounded start of eq. IP.27 (the
+// centre start's states reach 1e47 there): its EQP rounds allocate nothing either. The second
+// problem, a different walk phase, also takes that start.
+TEST(NoAllocation, InteriorPointBoundedStart) {
+  const Problem p1 = test::straight_walk(100, 8, 0.1, 0.1, 0.1, 0);
+  const Problem p2 = test::straight_walk(100, 8, 0.1, 0.1, 0.1, 3);
+  for (const InteriorPointSettings& settings :
+       {InteriorPointSettings::tight(), InteriorPointSettings::paper_barrier()}) {
+    InteriorPointSolver solver(120, settings);
+    ASSERT_EQ(solver.solve(p1), SolveStatus::solved) << solver.info().message;
+    const long before = test::allocation_count();
+    EXPECT_EQ(solver.solve(p2), SolveStatus::solved) << solver.info().message;
+    EXPECT_EQ(solver.solve(p1), SolveStatus::solved) << solver.info().message;
+    EXPECT_EQ(test::allocation_count() - before, 0);
+  }
+}
+
 // With footstep variables (the bordered Newton system, docs/interior_point.md Sec. 7): cold,
 // warm (shifts and their multipliers from the guess), and a zero-width shift range.
 TEST(NoAllocation, InteriorPointSolveWithFootsteps) {

@@ -112,7 +112,10 @@ class InteriorPointSolver {
   InteriorPointSolver(InteriorPointSolver&&) noexcept;
   InteriorPointSolver& operator=(InteriorPointSolver&&) noexcept;
 
-  /// Cold start from the strictly feasible point of Sec. V-A (ZMP at the rectangle centres).
+  /// Cold start from the strictly feasible point of Sec. V-A (ZMP at the rectangle centres),
+  /// or, when the unstable pendulum drives that point's states beyond 1e6 times the data's
+  /// scale (long previews), from the equality-constrained minimiser with its violated ZMP
+  /// components fixed inside (eq. IP.27).
   SolveStatus solve(const Problem& problem);
   /// Warm start from a guess, column k-1 used for sample k (e.g. the previous control
   /// step's solution shifted by one sample): its ZMP path, moved into the interior by

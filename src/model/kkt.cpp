@@ -232,9 +232,10 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
     stationarity_abs = std::max(stationarity_abs, std::max(st_norm, su_norm));
     if (!(dyn <= r.dynamics_relative))
       r.dynamics_relative = std::max(r.dynamics_relative, dyn / dynamics_scale(xp, x, uc, *in));
-    // The scale is at least max(1, |lambda_k|), and a rounded quotient does not grow with its
-    // divisor: most samples are ruled out by that, with the same result.
-    if (!(st_norm / fold_max(1.0, max3(l0.abs(), l1.abs(), l2.abs())) <= stationarity_rel))
+    // The scale is at least max(1, |lambda_k|, |w_zmp z_k|), and a rounded quotient does not
+    // grow with its divisor: most samples are ruled out by that, with the same result.
+    const Pair st_floor = max3(l0.abs(), l1.abs(), l2.abs()).max((w_zmp * x0k).abs());
+    if (!(st_norm / fold_max(1.0, st_floor) <= stationarity_rel))
       stationarity_rel = std::max(
           stationarity_rel, st_norm / state_stationarity_scale(w, x, ref, l, ln, muc, next));
     if (!(su_norm <= stationarity_rel))

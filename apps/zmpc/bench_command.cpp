@@ -10,8 +10,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,8 @@
 #include "commands.hpp"
 #include "zmpc/bench/report.hpp"
 #include "zmpc/bench/runner.hpp"
+#include "zmpc/bench/solvers.hpp"
+#include "zmpc/solvers/dense.hpp"
 
 extern char** environ;
 
@@ -37,12 +41,35 @@ struct BenchCliOptions {
   bool quiet = false;
 };
 
-void warn(const std::string& message) {
-  std::fprintf(stderr, "zmpc bench: warning: %s\n", message.c_str());
+/// Warnings of the run: printed at the end when it exits 0, folded into the one error line
+/// otherwise.
+using Warnings = std::vector<std::string>;
+
+/// --sizes against what the selected solvers take: the dense solver (the cubic baseline)
+/// allocates its condensed QP up front and takes at most DenseSolver::kMaxSamples samples.
+void check_sizes(const bench::BenchOptions& b) {
+  std::string dense, others;
+  for (const bench::SolverSpec& s : bench::solver_table()) {
+    const bool selected =
+        b.solvers.empty() ? s.by_default
+                          : std::find(b.solvers.begin(), b.solvers.end(), s.name) !=
+                                b.solvers.end();
+    if (selected && s.cubic && dense.empty()) dense = s.name;
+    if (selected && !s.cubic) others += (others.empty() ? "" : ",") + s.name;
+  }
+  if (dense.empty()) return;
+  for (const int n : b.sizes)
+    if (n > DenseSolver::kMaxSamples)
+      throw std::invalid_argument(
+          "--sizes " + std::to_string(n) + ": the " + dense + " solver takes at most N = " +
+          std::to_string(DenseSolver::kMaxSamples) +
+          " (DenseSolver::kMaxSamples); leave it out with --solvers" +
+          (others.empty() ? std::string() : " " + others) + ", or use smaller sizes");
 }
 
 /// Runs `python script dir`; plotting problems are warnings, never errors.
-void make_plots(const BenchCliOptions& o) {
+void make_plots(const BenchCliOptions& o, Warnings& warnings) {
+  auto warn = [&](const std::string& message) { warnings.push_back(message); };
   const std::string script = bench::find_bench_plot_script(o.plot_script);
   if (script.empty()) {
     warn("plots skipped: tools/plot_bench.py not found (use --plot-script or "
@@ -58,6 +85,8 @@ void make_plots(const BenchCliOptions& o) {
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
+  std::fflush(stdout);
+  std::fflush(stderr);
   if (::posix_spawn(&pid, o.python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
     warn("plots skipped: cannot run " + o.python);
     return;
@@ -78,9 +107,11 @@ void run(BenchCliOptions& o) {
   if (!o.quiet) o.bench.progress = [](const std::string& line) {
     std::fprintf(stderr, "zmpc bench: %s\n", line.c_str());
   };
+  check_sizes(o.bench);
   const bench::BenchResult result = bench::run_bench(o.bench);  // invalid options: exit 2
   const std::string path = bench::write_bench_json(result, o.out);
-  if (!o.no_plots) make_plots(o);
+  Warnings warnings;
+  if (!o.no_plots) make_plots(o, warnings);
   if (!o.quiet) {
     std::fputs(bench::bench_table(result).c_str(), stdout);
     std::printf("outputs in %s (bench.json%s)\n", o.out.c_str(),
@@ -97,9 +128,14 @@ void run(BenchCliOptions& o) {
   check(result.walk);
   for (const auto& s : result.sweep) check(s);
   for (const auto& s : result.scenarios) check(s);
-  if (!disagree.empty())
-    throw CommandFailure(kExitUnsolved, "a solver disagrees with the exact active set: " +
-                                            disagree + " (see " + path + ")");
+  if (!disagree.empty()) {
+    std::string message = "a solver disagrees with the exact active set: " + disagree +
+                          " (see " + path + ")";
+    for (const std::string& w : warnings) message += "; " + w;
+    throw CommandFailure(kExitUnsolved, message);
+  }
+  for (const std::string& w : warnings)
+    std::fprintf(stderr, "zmpc bench: warning: %s\n", printable_message(w).c_str());
 }
 
 }  // namespace

@@ -30,6 +30,11 @@ class CommandFailure : public std::runtime_error {
   int exit_code_;
 };
 
+/// `message` as it goes to stderr: line breaks and tabs as spaces, other control characters
+/// and every byte that is not part of a well-formed UTF-8 sequence as \xNN, so that the
+/// line is one line of valid UTF-8 (file names come from the user, values from the input).
+std::string printable_message(const std::string& message);
+
 /// `zmpc solve [FILE|-] [--solver as|ip|dense] [--mode exact|approximate] [-o FILE]`
 void add_solve_command(CLI::App& app);
 /// `zmpc walk SCENARIO.yaml --out DIR [--no-plots]` (docs/walking.md); exit 3 if it fell

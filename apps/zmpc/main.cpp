@@ -8,15 +8,24 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "zmpc/io/text.hpp"
+
+namespace zmpc::cli {
+
+std::string printable_message(const std::string& message) {
+  std::string line = message;  // line breaks and tabs as spaces, then every byte escaped
+  for (char& c : line)
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  return printable_text(line);
+}
+
+}  // namespace zmpc::cli
 
 namespace {
 
 /// One line on stderr, whatever the message holds.
 void report(const std::string& message) {
-  std::string line = "zmpc: " + message;
-  for (char& c : line)
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-  std::fprintf(stderr, "%s\n", line.c_str());
+  std::fprintf(stderr, "zmpc: %s\n", zmpc::cli::printable_message(message).c_str());
 }
 
 }  // namespace

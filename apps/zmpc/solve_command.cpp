@@ -1,7 +1,10 @@
 // `zmpc solve`: one problem (JSON) in, its solution (JSON) out. docs/io.md.
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -44,6 +47,41 @@ void write_stdout(const std::string& text) {
     throw std::runtime_error(std::string("<stdout>: cannot write: ") + std::strerror(errno));
 }
 
+/// -o FILE. A regular file (or none yet) is replaced atomically through FILE.tmp
+/// (write_text_file); through a symbolic link, the regular file it points to is, and the
+/// link stays. Anything else (a FIFO, a device such as /dev/null, a dangling link) is opened
+/// and written as it is, so that it stays what it is: renaming FILE.tmp over it would put a
+/// regular file in its place.
+void write_output(const std::string& path, const std::string& text) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) {
+    if (errno != ENOENT)
+      throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    write_text_file(path, text);
+    return;
+  }
+  if (S_ISREG(st.st_mode)) {
+    write_text_file(path, text);
+    return;
+  }
+  if (S_ISLNK(st.st_mode)) {
+    char* resolved = ::realpath(path.c_str(), nullptr);
+    const std::string target = resolved != nullptr ? resolved : "";
+    std::free(resolved);
+    if (!target.empty() && ::stat(target.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+      write_text_file(target, text);
+      return;
+    }
+  }
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  const bool ok =
+      std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0;
+  const int error = errno;
+  if (std::fclose(f) != 0 || !ok)
+    throw std::runtime_error(path + ": cannot write: " + std::strerror(ok ? errno : error));
+}
+
 void run_solve(const SolveOptions& options) {
   const SolverEntry& entry = find_solver(options.solver);
   if (!options.mode.empty()) {
@@ -74,7 +112,7 @@ void run_solve(const SolveOptions& options) {
   if (options.output.empty() || options.output == "-")
     write_stdout(text);
   else
-    write_text_file(options.output, text);
+    write_output(options.output, text);
 
   if (run.info.status != SolveStatus::solved) {
     const std::string name = options.input == "-" ? "<stdin>" : options.input;
@@ -97,7 +135,8 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("file", options->input, "Problem file (JSON); - reads standard input")
       ->capture_default_str();
   cmd->add_option("-o,--output", options->output,
-                  "Write the solution here (atomically, via FILE.tmp) instead of stdout");
+                  "Write the solution here instead of stdout (a regular file is replaced "
+                  "atomically, via FILE.tmp; a FIFO or device is written as it is)");
   cmd->add_option("--solver", options->solver, "Solver: as (default), ip, dense")
       ->capture_default_str();
   cmd->add_option("--mode", options->mode,

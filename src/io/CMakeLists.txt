@@ -1,1 +1,1 @@
-target_sources(zmpc PRIVATE problem_json.cpp solve.cpp)
+target_sources(zmpc PRIVATE problem_json.cpp solve.cpp text.cpp)

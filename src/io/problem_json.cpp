@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "zmpc/io/text.hpp"
 #include "zmpc/model/kkt.hpp"
 
 namespace zmpc {
@@ -270,6 +271,13 @@ class Tracker {
   std::vector<Frame> stack_;
 };
 
+/// Input quoted by nlohmann's messages ("last read: '...'") holds the raw bytes: shortened to
+/// `max` without cutting a character, then escaped (printable_text), so that the message is
+/// valid UTF-8 on one line (the Python bindings need valid UTF-8 to make a str of it).
+std::string quoted_input(const std::string& s, std::size_t max) {
+  return printable_text(shortened_text(s, max));
+}
+
 /// "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..."
 /// becomes "invalid JSON at line 3, column 5 (near FIELD): syntax error ...".
 std::string parse_error_message(const json::parse_error& e, const std::string& where) {
@@ -283,9 +291,8 @@ std::string parse_error_message(const json::parse_error& e, const std::string& w
     what = what.substr(0, colon) + " (near " + where + ")" + what.substr(colon);
   else if (!where.empty())
     what = "(near " + where + "): " + what;
-  // The "last read" excerpt may be long: keep the line short.
-  if (what.size() > 300) what = what.substr(0, 296) + "...";
-  return "invalid JSON " + what;
+  // The "last read" excerpt may be long: keep the line short; its bytes escaped.
+  return "invalid JSON " + quoted_input(what, 300);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -528,11 +535,11 @@ Problem problem_from_json(std::string_view text, const ProblemLimits& limits) {
     std::string what = e.what();
     const std::size_t open = what.find('\''), close = what.rfind('\'');
     if (e.id == 406 && open != std::string::npos && close > open)
-      fail(tracker.position() + " = " + shorten(what.substr(open + 1, close - open - 1)),
+      fail(tracker.position() + " = " + quoted_input(what.substr(open + 1, close - open - 1), 40),
            "must be finite (the number overflows a double)");
-    throw std::invalid_argument("invalid JSON: " + shorten(what, 200));
+    throw std::invalid_argument("invalid JSON: " + quoted_input(what, 200));
   } catch (const json::exception& e) {
-    throw std::invalid_argument("invalid JSON: " + shorten(e.what(), 200));
+    throw std::invalid_argument("invalid JSON: " + quoted_input(e.what(), 200));
   }
   Problem problem = problem_from_document(doc);
   validate(problem, limits);

@@ -54,8 +54,11 @@ class CsvFile {
   CsvFile(const CsvFile&) = delete;
   CsvFile& operator=(const CsvFile&) = delete;
 
+  /// A number that is not finite (an objective or residual without a solution) is an
+  /// empty field, as summary.json writes null.
   CsvFile& num(double v) {
     sep();
+    if (!std::isfinite(v)) return *this;
     char buf[32];
     const auto res = std::to_chars(buf, buf + sizeof buf, v);
     std::fwrite(buf, 1, static_cast<std::size_t>(res.ptr - buf), file_);
@@ -118,6 +121,19 @@ WalkSummary write_walk(const Scenario& scenario, const std::string& directory) {
                              (ec ? ": " + ec.message() : std::string()));
   const char* names[] = {"trajectory.csv", "footsteps.csv", "solver.csv", "summary.json",
                          "top_view.png",   "time_series.png", "solve_time.png"};
+  // Only regular files are replaced: a symlink, FIFO, device or directory of the same name
+  // is not ours to remove or rename over.
+  for (const char* name : names) {
+    const fs::file_status st = fs::symlink_status(dir / name, ec);
+    if (fs::exists(st) && !fs::is_regular_file(st))
+      throw std::runtime_error((dir / name).string() +
+                               ": exists and is not a regular file: not replaced");
+    const fs::file_status partial_st =
+        fs::symlink_status(dir / (std::string(name) + ".partial"), ec);
+    if (fs::exists(partial_st) && !fs::is_regular_file(partial_st))
+      throw std::runtime_error((dir / name).string() +
+                               ".partial: exists and is not a regular file: not replaced");
+  }
   for (const char* name : names) fs::remove(dir / name, ec);
 
   auto partial = [&](const char* name) { return dir / (std::string(name) + ".partial"); };
@@ -147,11 +163,14 @@ WalkSummary write_walk(const Scenario& scenario, const std::string& directory) {
   while (!sim.finished()) {
     sim.step(tick, qp);
     write_tick(tick);
+    // A QP rejected as invalid has no solution: no objective, no residual (empty fields).
+    const bool no_solution = qp.status == SolveStatus::invalid_problem;
     solver.num(to_seconds(qp.t)).text(label.c_str()).text(to_string(qp.status))
         .integer(qp.iterations).integer(qp.active_set_size).num(qp.time_us)
         .integer(qp.added).integer(qp.removed).integer(qp.samples).integer(qp.shift)
-        .integer(qp.hot ? 1 : 0).integer(qp.retried_cold ? 1 : 0).num(qp.objective)
-        .num(qp.kkt.max_relative()).num(qp.kkt.bound_violation).text(to_string(qp.applied));
+        .integer(qp.hot ? 1 : 0).integer(qp.retried_cold ? 1 : 0)
+        .num(no_solution ? NAN : qp.objective).num(no_solution ? NAN : qp.kkt.max_relative())
+        .num(qp.kkt.bound_violation).text(to_string(qp.applied));
     solver.end_row();
   }
   write_tick(sim.final_record());

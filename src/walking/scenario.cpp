@@ -1,14 +1,17 @@
 #include "zmpc/walking/scenario.hpp"
 
+#include <sys/stat.h>
+
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <initializer_list>
 #include <optional>
 #include <sstream>
@@ -16,6 +19,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "zmpc/io/text.hpp"
 
 namespace zmpc::walking {
 
@@ -33,28 +38,14 @@ std::string fmt(double v) {
   return buf;
 }
 
-/// Text from the file as it goes into a message: control characters escaped (\n, \t,
-/// \r, \xHH), so that the message stays one line whatever a quoted value or key holds.
-std::string printable(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c >= 0x20 && c != 0x7f) {
-      out += ch;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(c));
-      out += buf;
-    }
-  }
-  return out;
+/// Text from the file as it goes into a message: one line of valid UTF-8 whatever a quoted
+/// value or key holds (zmpc/io/text.hpp). Idempotent.
+std::string printable(const std::string& s) { return printable_text(s); }
+
+/// At most `max` bytes of s, "..." replacing the end when it is cut, never inside a UTF-8
+/// sequence.
+std::string shortened(const std::string& s, std::size_t max = 40) {
+  return shortened_text(s, max);
 }
 
 /// A YAML node with its path and where it sits in the source, for messages.
@@ -74,9 +65,7 @@ class Field {
   [[noreturn]] void fail(const std::string& what) const {
     std::string value;
     if (node_.IsScalar()) {
-      value = node_.Scalar();
-      if (value.size() > 40) value = value.substr(0, 37) + "...";
-      value = " = " + printable(value);
+      value = " = " + printable(shortened(node_.Scalar()));
     }
     throw std::invalid_argument(where() + value + ": " + what);
   }
@@ -469,15 +458,144 @@ void parse_adaptation(const Field& f, Tick dt, FootstepAdaptation& a) {
   if (auto v = m.get("carry")) a.carry = v->boolean();
 }
 
+/// The end of the quoted scalar that opens at text[open] (' or "), one past its closing
+/// quote; npos when it does not close on the same line.
+std::size_t quoted_end(const std::string& text, std::size_t open) {
+  const char quote = text[open];
+  for (std::size_t i = open + 1; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n' || c == '\r') return std::string::npos;
+    if (quote == '"' && c == '\\') {
+      ++i;  // the escaped character, whatever it is (\" included); a newline still ends
+      if (i < text.size() && (text[i] == '\n' || text[i] == '\r')) return std::string::npos;
+      continue;
+    }
+    if (c == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;  // '' is an escaped quote
+        continue;
+      }
+      return i + 1;
+    }
+  }
+  return std::string::npos;
+}
+
 void check_nesting(const std::string& text, const std::string& source) {
-  // yaml-cpp recurses per nesting level; refuse absurd depths before it does.
+  // yaml-cpp recurses per nesting level; refuse absurd depths before it does. Brackets in
+  // comments and quoted scalars are text, not nesting, so they are skipped. The scan errs
+  // on the side of counting: a quote opens a quoted scalar only where a node starts (at the
+  // start of a block line, after [ { , in a flow, after ": ", "- ", "? " and after an anchor
+  // or tag), and only when it closes on the same line; anything else is counted.
   int depth = 0, worst = 0;
-  for (char c : text) {
-    if (c == '[' || c == '{') worst = std::max(worst, ++depth);
-    if (c == ']' || c == '}') depth = std::max(0, depth - 1);
+  bool node_start = true;  // the next character may start a node
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    const bool space_before = i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' ||
+                              text[i - 1] == '\n' || text[i - 1] == '\r';
+    const bool space_after =
+        i + 1 >= n || text[i + 1] == ' ' || text[i + 1] == '\t' || text[i + 1] == '\n' ||
+        text[i + 1] == '\r';
+    switch (c) {
+      case '\n':
+        if (depth == 0) node_start = true;  // in a flow, a line break is a space
+        break;
+      case ' ':
+      case '\t':
+      case '\r':
+        break;
+      case '#':
+        if (space_before) {
+          while (i + 1 < n && text[i + 1] != '\n') ++i;  // a comment, to the end of the line
+        } else {
+          node_start = false;
+        }
+        break;
+      case '[':
+      case '{':
+        worst = std::max(worst, ++depth);
+        node_start = true;
+        break;
+      case ']':
+      case '}':
+        depth = std::max(0, depth - 1);
+        node_start = false;
+        break;
+      case ',':
+        node_start = depth > 0;
+        break;
+      case ':':
+      case '-':
+      case '?':
+        node_start = space_after && (node_start || c == ':');
+        break;
+      case '&':
+      case '!':
+        if (node_start) {  // an anchor or a tag: the node follows it
+          while (i + 1 < n && text[i + 1] != ' ' && text[i + 1] != '\t' &&
+                 text[i + 1] != '\n' && text[i + 1] != '\r' && text[i + 1] != '[' &&
+                 text[i + 1] != '{' && text[i + 1] != ']' && text[i + 1] != '}' &&
+                 text[i + 1] != ',')
+            ++i;
+        }
+        break;
+      case '\'':
+      case '"':
+        if (node_start) {
+          const std::size_t end = quoted_end(text, i);
+          if (end != std::string::npos) i = end - 1;
+        }
+        node_start = false;
+        break;
+      default:
+        node_start = false;
+        break;
+    }
   }
   if (worst > 64)
     throw std::invalid_argument(source + ": nesting deeper than 64 levels: not a scenario");
+}
+
+/// Counts the documents of a YAML stream and notes where the second one starts; builds
+/// nothing.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  int documents = 0;
+  YAML::Mark second;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents == 2) second = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// A scenario is one YAML document: YAML::Load reads the first and ignores the rest, so a
+/// second one (after ---) is refused, naming its line. Throws YAML::Exception for a syntax
+/// error before the second document starts.
+void check_one_document(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  try {
+    if (parser.HandleNextDocument(counter)) parser.HandleNextDocument(counter);
+  } catch (const YAML::Exception&) {
+    if (counter.documents < 2) throw;  // within the first document, or before the second
+  }
+  if (counter.documents >= 2)
+    throw std::invalid_argument(source + ":" + std::to_string(counter.second.line + 1) +
+                                ": a second YAML document (after ---): a scenario file "
+                                "holds one document");
 }
 
 }  // namespace
@@ -493,6 +611,7 @@ Scenario parse_text(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+    check_one_document(text, source);
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                                 std::to_string(e.mark.column + 1) + ": YAML error: " + e.msg);
@@ -648,19 +767,37 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 
 Scenario load_scenario(const std::string& path) {
   const std::string name = printable(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
+  // stat, not the stream's size: a directory has none, a pipe or a device (/dev/stdin, a
+  // FIFO, bash's <(...)) is read as a stream, up to the size limit.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
     throw std::invalid_argument(name + ": cannot open: " + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw std::invalid_argument(name + ": cannot read");
-  if (static_cast<std::size_t>(size) > kMaxScenarioBytes)
-    throw std::invalid_argument(name + ": " + std::to_string(size) +
+  if (S_ISDIR(st.st_mode))
+    throw std::invalid_argument(name + ": is a directory, not a scenario file");
+  if (S_ISREG(st.st_mode) && static_cast<std::uintmax_t>(st.st_size) > kMaxScenarioBytes)
+    throw std::invalid_argument(name + ": " + std::to_string(st.st_size) +
                                 " bytes: larger than the limit of " +
                                 std::to_string(kMaxScenarioBytes));
-  in.seekg(0, std::ios::beg);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  if (!in.read(text.data(), size)) throw std::invalid_argument(name + ": cannot read");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw std::invalid_argument(name + ": cannot open: " + std::strerror(errno));
+  std::string text;
+  char buffer[1 << 16];
+  bool too_large = false;
+  for (;;) {
+    const std::size_t got = std::fread(buffer, 1, sizeof buffer, f);
+    if (text.size() + got > kMaxScenarioBytes) {
+      too_large = true;
+      break;
+    }
+    text.append(buffer, got);
+    if (got < sizeof buffer) break;
+  }
+  const int error = std::ferror(f) ? errno : 0;
+  std::fclose(f);
+  if (too_large)
+    throw std::invalid_argument(name + ": larger than the limit of " +
+                                std::to_string(kMaxScenarioBytes) + " bytes");
+  if (error != 0) throw std::invalid_argument(name + ": cannot read: " + std::strerror(error));
   return parse_scenario(text, path);
 }
 

@@ -125,3 +125,11 @@ foreach(case good:${data}/good.json com_form:${data}/com_form.json
            COMMAND check_solution ${problem} ${out}/${name}.out.json ${flags})
   set_tests_properties(cli.${name}.check PROPERTIES FIXTURES_REQUIRED cli_${name})
 endforeach()
+
+# The edges of input and output (-o onto links and FIFOs, stdin, UTF-8, one stderr line).
+zmpc_add_test(test_cli_edges test_cli_edges.cpp)
+add_dependencies(test_cli_edges zmpc_cli)
+target_compile_definitions(test_cli_edges PRIVATE
+                           ZMPC_CLI="$<TARGET_FILE:zmpc_cli>"
+                           ZMPC_CLI_DATA="${data}"
+                           ZMPC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -20,3 +20,5 @@ zmpc_add_test(test_walking_no_allocation test_no_allocation.cpp)
 target_link_libraries(test_walking_no_allocation PRIVATE zmpc_counting_new)
 target_compile_definitions(test_walking_no_allocation PRIVATE
                            ZMPC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+# What the scenario reader accepts: one document, nesting, non-regular files, UTF-8.
+zmpc_add_test(test_walking_scenario_input test_scenario_input.cpp)

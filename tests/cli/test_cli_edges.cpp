@@ -1,0 +1,292 @@
+// `zmpc` at the edges of its input and output: -o onto a symlink or a FIFO, solver.csv on
+// rows without a solution, one stderr line on a failing exit, scenarios that are not
+// regular files, stdout write errors, messages that stay valid UTF-8 and escaped, and
+// `bench --sizes` against the dense solver's capacity.
+
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& tag) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("zmpc_cli_edges_" + tag);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+std::string quoted(const fs::path& p) { return quoted(p.string()); }
+
+/// Runs `sh -c SCRIPT` where $Z is the zmpc executable; stdout and stderr are captured
+/// unless the script redirects them itself.
+CliRun run(const std::string& script, const fs::path& dir) {
+  const std::string cmd = "Z=" + quoted(std::string(ZMPC_CLI)) + "; { " + script + "; } > " +
+                          quoted(dir / "stdout") + " 2> " + quoted(dir / "stderr");
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(dir / "stdout");
+  r.err = slurp(dir / "stderr");
+  return r;
+}
+
+/// Exactly one line.
+bool one_line(const std::string& s) {
+  return !s.empty() && s.back() == '\n' && std::count(s.begin(), s.end(), '\n') == 1;
+}
+
+bool valid_utf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xbf;
+    if (c >= 0xc2 && c <= 0xdf) n = 1;
+    else if (c == 0xe0) n = 2, lo = 0xa0;
+    else if (c >= 0xe1 && c <= 0xec) n = 2;
+    else if (c == 0xed) n = 2, hi = 0x9f;
+    else if (c >= 0xee && c <= 0xef) n = 2;
+    else if (c == 0xf0) n = 3, lo = 0x90;
+    else if (c >= 0xf1 && c <= 0xf3) n = 3;
+    else if (c == 0xf4) n = 3, hi = 0x8f;
+    else return false;
+    if (s.size() - i - 1 < n) return false;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if (d < (k == 1 ? lo : 0x80u) || d > (k == 1 ? hi : 0xbfu)) return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
+const std::string kData = ZMPC_CLI_DATA;
+const std::string kGood = kData + "/good.json";
+const std::string kStraight = std::string(ZMPC_EXAMPLES_DIR) + "/straight.yaml";
+
+// --- A: -o onto something that is not a regular file ----------------------------------
+
+TEST(CliOutput, SolveThroughASymlinkWritesItsTarget) {
+  const fs::path dir = scratch("symlink");
+  std::ofstream(dir / "target") << "keep\n";
+  fs::create_symlink("target", dir / "link");
+  const CliRun r = run("$Z solve " + quoted(kGood) + " -o " + quoted(dir / "link"), dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir / "link"));
+  EXPECT_NE(slurp(dir / "target").find("\"status\": \"solved\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "link.tmp"));
+  EXPECT_FALSE(fs::exists(dir / "target.tmp"));
+  // A dangling link: its target is created, the link stays.
+  fs::create_symlink("new_target", dir / "dangling");
+  const CliRun d = run("$Z solve " + quoted(kGood) + " -o " + quoted(dir / "dangling"), dir);
+  EXPECT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_TRUE(fs::is_symlink(dir / "dangling"));
+  EXPECT_NE(slurp(dir / "new_target").find("\"status\": \"solved\""), std::string::npos);
+}
+
+TEST(CliOutput, SolveIntoAFifoKeepsTheFifo) {
+  const fs::path dir = scratch("fifo");
+  const fs::path fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const CliRun r = run("$Z solve " + quoted(kGood) + " -o " + quoted(fifo) + " & pid=$!; " +
+                           "timeout 20 cat " + quoted(fifo) + " > " + quoted(dir / "got") +
+                           "; wait $pid",
+                       dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_NE(slurp(dir / "got").find("\"status\": \"solved\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "fifo.tmp"));
+}
+
+TEST(CliOutput, SolveIntoADirectoryFailsInOneLine) {
+  const fs::path dir = scratch("outdir");
+  fs::create_directories(dir / "d");
+  const CliRun r = run("$Z solve " + quoted(kGood) + " -o " + quoted(dir / "d"), dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("/d: cannot write: "), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_directory(dir / "d"));
+}
+
+// --- B: solver.csv rows of QPs without a solution --------------------------------------
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) out.push_back(field);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+TEST(CliWalk, SolverCsvLeavesUndefinedNumbersEmpty) {
+  const fs::path dir = scratch("invalid_rows");
+  const CliRun r = run("$Z walk " + quoted(kData + "/walk_invalid_problem_rows.yaml") +
+                           " --out " + quoted(dir / "out") + " --no-plots -q",
+                       dir);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  std::ifstream csv(dir / "out" / "solver.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  const std::vector<std::string> header = split(line);
+  const auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
+                                    header.begin());
+  };
+  const std::size_t status = column("status"), objective = column("objective"),
+                    kkt = column("kkt_relative");
+  ASSERT_LT(kkt, header.size());
+  int invalid = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> f = split(line);
+    ASSERT_EQ(f.size(), header.size()) << line;
+    for (const std::string& x : f) {
+      EXPECT_EQ(x.find("inf"), std::string::npos) << line;
+      EXPECT_EQ(x.find("nan"), std::string::npos) << line;
+    }
+    // Rows of QPs rejected before a solve: no objective, no residual (empty, not inf).
+    if (f[status] == "invalid_problem") {
+      ++invalid;
+      EXPECT_EQ(f[objective], "") << line;
+      EXPECT_EQ(f[kkt], "") << line;
+    }
+    if (f[status] == "solved") {
+      EXPECT_NE(f[objective], "") << line;
+    }
+  }
+  EXPECT_GT(invalid, 0);
+}
+
+// --- C: one stderr line when the exit code is not 0 ------------------------------------
+
+TEST(CliWalk, AFallWithUnsolvedQpsIsOneLine) {
+  const fs::path dir = scratch("fall_failures");
+  const CliRun r = run("$Z walk " + quoted(kData + "/walk_fall_with_failures.yaml") +
+                           " --out " + quoted(dir / "out") + " --no-plots -q",
+                       dir);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("zmpc: the walk fell at t = ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("12 of 72 QPs not solved (see solver.csv)"), std::string::npos) << r.err;
+  // With plots asked for and no interpreter: that warning is folded in too.
+  const CliRun p = run("$Z walk " + quoted(kData + "/walk_fall_with_failures.yaml") +
+                           " --out " + quoted(dir / "out") + " --python /nonexistent/py -q",
+                       dir);
+  EXPECT_EQ(p.exit_code, 3) << p.err;
+  EXPECT_TRUE(one_line(p.err)) << p.err;
+  EXPECT_NE(p.err.find("plots skipped"), std::string::npos) << p.err;
+}
+
+// --- F: scenarios that are not regular files; stdout write errors ----------------------
+
+TEST(CliWalk, ADirectoryIsNotAScenario) {
+  const fs::path dir = scratch("dir_scenario");
+  const CliRun r = run("$Z walk " + quoted(dir) + " --out " + quoted(dir / "out") + " -q", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "zmpc: " + dir.string() + ": is a directory, not a scenario file\n");
+}
+
+TEST(CliWalk, ReadsStdinAndPipes) {
+  const fs::path dir = scratch("stdin");
+  const CliRun r = run("$Z walk - --out " + quoted(dir / "out") + " --no-plots -q < " +
+                           quoted(kStraight),
+                       dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "out" / "summary.json").find("\"source\": \"<stdin>\""),
+            std::string::npos);
+  const CliRun bad = run("printf 'robot: [1\\n' | $Z walk - --out " + quoted(dir / "out") +
+                             " --no-plots -q",
+                         dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err.rfind("zmpc: <stdin>:", 0), 0u) << bad.err;
+  EXPECT_TRUE(one_line(bad.err)) << bad.err;
+  // A pipe given by name (bash's process substitution).
+  const CliRun p = run("bash -c '\"$0\" walk <(cat \"$1\") --out \"$2\" --no-plots -q' \"$Z\" " +
+                           quoted(kStraight) + " " + quoted(dir / "out2"),
+                       dir);
+  EXPECT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_TRUE(fs::exists(dir / "out2" / "summary.json"));
+}
+
+TEST(CliWalk, AStdoutWriteErrorFails) {
+  const fs::path dir = scratch("stdout_closed");
+  // stdout closed: every write to it fails (EBADF).
+  const CliRun r = run("$Z walk " + quoted(kStraight) + " --out " + quoted(dir / "out") +
+                           " --no-plots >&-; echo $? > " + quoted(dir / "rc"),
+                       dir);
+  EXPECT_EQ(slurp(dir / "rc"), "2\n");
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("zmpc: <stdout>: cannot write: ", 0), 0u) << r.err;
+}
+
+// --- G: messages valid UTF-8, control characters in file names escaped ----------------
+
+TEST(CliMessages, InvalidUtf8InTheInputIsEscaped) {
+  const fs::path dir = scratch("utf8");
+  std::ofstream(dir / "f.json", std::ios::binary) << "\xff\xfe";
+  const CliRun r = run("$Z solve " + quoted(dir / "f.json"), dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_TRUE(valid_utf8(r.err)) << r.err;
+  EXPECT_NE(r.err.find("\\xff"), std::string::npos) << r.err;
+}
+
+TEST(CliMessages, ControlCharactersInFileNamesAreEscaped) {
+  const fs::path dir = scratch("esc_name");
+  const fs::path bad = dir / "bad\x1b[31m.json";
+  std::ofstream(bad) << "{";
+  const CliRun r = run("$Z solve " + quoted(bad), dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad\\x1b[31m.json: invalid JSON"), std::string::npos) << r.err;
+  const CliRun missing = run("$Z solve " + quoted(dir / "no\x1b\xff.json"), dir);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("no\\x1b\\xff.json: cannot open"), std::string::npos)
+      << missing.err;
+}
+
+// --- H: bench --sizes against the dense solver's capacity ------------------------------
+
+TEST(CliBench, SizesAboveTheDenseLimitNameTheOption) {
+  const fs::path dir = scratch("bench_sizes");
+  const CliRun r = run("$Z bench --quick --no-plots -q --no-scenarios --out " +
+                           quoted(dir / "out") + " --sizes 10,3000",
+                       dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  for (const char* part : {"--sizes", "3000", "2000", "dense", "--solvers"})
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "bench.json"));
+}
+
+}  // namespace

@@ -1,0 +1,226 @@
+// What load_scenario / parse_scenario accept as input: one YAML document, the nesting limit
+// applied to the structure only (not to comments and quoted strings), files that are not
+// regular files, and messages that stay valid UTF-8 whatever bytes the file holds.
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "zmpc/walking/scenario.hpp"
+
+namespace zmpc::walking {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kBase = R"(name: base
+robot:
+  com_height: 0.8
+  mass: 40
+  foot: {length: 0.2, width: 0.1}
+footsteps:
+  steps: 4
+  step_length: 0.2
+  step_width: 0.2
+timing:
+  single_support: 0.7
+  double_support: 0.1
+  initial_double_support: 1.0
+  final_double_support: 2.0
+control_period: 0.02
+preview:
+  samples: 75
+  period: 0.02
+)";
+
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string s = kBase;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scenario(text, "walk.yaml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// Whether `s` is well-formed UTF-8 (no overlongs, surrogates or values above U+10FFFF).
+bool valid_utf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xbf;
+    if (c >= 0xc2 && c <= 0xdf) n = 1;
+    else if (c == 0xe0) n = 2, lo = 0xa0;
+    else if (c >= 0xe1 && c <= 0xec) n = 2;
+    else if (c == 0xed) n = 2, hi = 0x9f;
+    else if (c >= 0xee && c <= 0xef) n = 2;
+    else if (c == 0xf0) n = 3, lo = 0x90;
+    else if (c >= 0xf1 && c <= 0xf3) n = 3;
+    else if (c == 0xf4) n = 3, hi = 0x8f;
+    else return false;
+    if (s.size() - i - 1 < n) return false;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if (d < (k == 1 ? lo : 0x80u) || d > (k == 1 ? hi : 0xbfu)) return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
+TEST(ScenarioInput, ASecondDocumentIsRejectedNamingItsLine) {
+  const std::string text = std::string(kBase) + "---\nrobot: {com_height: .nan}\nbogus: [x\n";
+  const std::string e = error_of(text);
+  EXPECT_EQ(e.rfind("walk.yaml:19: ", 0), 0u) << e;
+  EXPECT_NE(e.find("second YAML document"), std::string::npos) << e;
+  // An empty second document too; one document with explicit markers is fine.
+  EXPECT_NE(error_of(std::string(kBase) + "---\n").find("second YAML document"),
+            std::string::npos);
+  EXPECT_EQ(error_of("---\n" + std::string(kBase) + "...\n"), "");
+  EXPECT_EQ(error_of("%YAML 1.2\n---\n" + std::string(kBase)), "");
+}
+
+TEST(ScenarioInput, BracketsInCommentsAndQuotedStringsAreNotNesting) {
+  const std::string deep(100, '[');
+  EXPECT_EQ(error_of(std::string(kBase) + "# " + deep + "\n"), "");
+  EXPECT_EQ(error_of(replaced("name: base", "name: base  # {{{" + deep)), "");
+  EXPECT_EQ(parse_scenario(replaced("name: base", "name: \"(( " + deep + " \\\" ))\""),
+                           "walk.yaml")
+                .name,
+            "(( " + deep + " \" ))");
+  EXPECT_EQ(parse_scenario(replaced("name: base", "name: 'it''s " + deep + "'"), "walk.yaml")
+                .name,
+            "it's " + deep);
+  EXPECT_EQ(error_of(replaced("  step_width: 0.2", "  step_width: 0.2 #" + deep)), "");
+}
+
+TEST(ScenarioInput, RealNestingIsStillRefused) {
+  const std::string deep(100, '['), close(100, ']');
+  const std::string nesting = "nesting deeper than 64";
+  EXPECT_NE(error_of("robot: " + deep + close + "\n").find(nesting), std::string::npos);
+  // A quote inside a plain scalar is text, not the start of a quoted string.
+  EXPECT_NE(error_of("robot: [a '" + deep + "']\n").find(nesting), std::string::npos);
+  EXPECT_NE(error_of("robot: [a#" + deep + "]\n").find(nesting), std::string::npos);
+  // A quote that does not close on its line hides nothing on the following lines.
+  EXPECT_NE(error_of("a: x\n  '\nb: " + deep + close + "\nc: '\n").find(nesting),
+            std::string::npos);
+  EXPECT_NE(error_of("a: \"x\n" + deep + "\"\n").find(nesting), std::string::npos);
+}
+
+TEST(ScenarioInput, MessagesAreValidUtf8) {
+  const std::string bad = error_of(replaced("com_height: 0.8", "com_height: \"\xff\xfe\""));
+  EXPECT_NE(bad.find("robot.com_height = \\xff\\xfe: must be a number"), std::string::npos)
+      << bad;
+  EXPECT_TRUE(valid_utf8(bad)) << bad;
+  // Valid UTF-8 passes unchanged; a shortened value does not cut a character in two.
+  const std::string e_acute = "\xc3\xa9";
+  const std::string accented = error_of(replaced("com_height: 0.8", "com_height: " + e_acute));
+  EXPECT_NE(accented.find("= " + e_acute + ": must be a number"), std::string::npos)
+      << accented;
+  for (int pad = 30; pad < 40; ++pad) {
+    std::string value(static_cast<std::size_t>(pad), 'a');
+    for (int i = 0; i < 6; ++i) value += e_acute;
+    const std::string e = error_of(replaced("com_height: 0.8", "com_height: " + value));
+    EXPECT_TRUE(valid_utf8(e)) << e;
+    EXPECT_NE(e.find("...: must be a number"), std::string::npos) << e;
+  }
+  // A lone continuation byte, a truncated sequence, an overlong and a surrogate.
+  for (const char* bytes : {"\x80", "\xc3", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80"}) {
+    const std::string e = error_of(replaced("com_height: 0.8", std::string("com_height: \"") +
+                                                                   bytes + "x\""));
+    EXPECT_TRUE(valid_utf8(e)) << e;
+    EXPECT_NE(e.find("\\x"), std::string::npos) << e;
+  }
+}
+
+class ScratchDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / "zmpc_scenario_input";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  fs::path dir_;
+};
+
+std::string load_error(const std::string& path) {
+  try {
+    load_scenario(path);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(ScratchDir, ADirectoryIsNamedAsSuch) {
+  const std::string e = load_error(dir_.string());
+  EXPECT_EQ(e, dir_.string() + ": is a directory, not a scenario file");
+}
+
+/// Writes `size` bytes of `text` repeated into a FIFO from another thread.
+void feed_fifo(const fs::path& fifo, const std::string& text, std::size_t size) {
+  const int fd = ::open(fifo.c_str(), O_WRONLY);
+  if (fd < 0) return;
+  std::size_t written = 0;
+  while (written < size) {
+    const std::size_t n = std::min(text.size(), size - written);
+    const ssize_t w = ::write(fd, text.data(), n);
+    if (w <= 0) break;  // the reader stopped (EPIPE; SIGPIPE is ignored)
+    written += static_cast<std::size_t>(w);
+  }
+  ::close(fd);
+}
+
+TEST_F(ScratchDir, AFifoIsReadWithTheSizeLimit) {
+  ::signal(SIGPIPE, SIG_IGN);
+  const fs::path fifo = dir_ / "walk.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  {
+    const std::string base = kBase;
+    std::thread writer(feed_fifo, fifo, base, base.size());
+    std::string error;
+    Scenario sc;
+    try {
+      sc = load_scenario(fifo.string());
+    } catch (const std::invalid_argument& e) {
+      error = e.what();
+    }
+    writer.join();
+    EXPECT_EQ(error, "");
+    EXPECT_EQ(sc.name, "base");
+  }
+  {
+    std::thread writer(feed_fifo, fifo, std::string(1 << 16, '#'), kMaxScenarioBytes + 100000);
+    const std::string e = load_error(fifo.string());
+    writer.join();
+    EXPECT_EQ(e, fifo.string() + ": larger than the limit of " +
+                     std::to_string(kMaxScenarioBytes) + " bytes");
+  }
+}
+
+TEST(ScenarioInput, DevNullIsAnEmptyScenario) {
+  EXPECT_EQ(load_error("/dev/null"), "/dev/null: empty scenario");
+}
+
+}  // namespace
+}  // namespace zmpc::walking

@@ -167,6 +167,13 @@ inline double to_real(const py::handle& v, const char* field) {
   return x;
 }
 
+/// copy.copy and copy.deepcopy of a value type: its C++ copy (it holds no Python objects).
+template <class T, class... Options>
+void def_copy(py::class_<T, Options...>& c) {
+  c.def("__copy__", [](const T& v) { return T(v); });
+  c.def("__deepcopy__", [](const T& v, const py::dict&) { return T(v); });
+}
+
 /// Fixed-size column vectors of doubles (Vector2, Vector3, ...).
 template <class T>
 struct FixedVector : std::false_type {};

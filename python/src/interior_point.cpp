@@ -15,6 +15,7 @@ void bind_interior_point(py::module_& m) {
       m, "InteriorPointSettings",
       "Settings of InteriorPointSolver (the C++ fields; InteriorPointSettings(**fields)). "
       "Presets: tight() (the defaults), fast(), paper_barrier().");
+  def_copy(settings);
   py::enum_<Settings::Method>(settings, "Method")
       .value("primal_dual", Settings::Method::primal_dual,
              "Mehrotra predictor-corrector on the KKT conditions (the default)")

@@ -240,9 +240,12 @@ py::array_t<double> state_pair(const Solution& s, int r) {
 void bind_model(py::module_& m) {
   m.attr("GRAVITY") = kGravity;
 
-  py::class_<Weights>(m, "Weights",
-                      "The weights of the objective, eq. (2.1): zmp, velocity, acceleration, "
-                      "jerk.\n\nWeights(zmp=2000, velocity=150, acceleration=0.02, jerk=1).")
+  py::class_<Weights> weights_class(
+      m, "Weights",
+      "The weights of the objective, eq. (2.1): zmp, velocity, acceleration, jerk.\n\n"
+      "Weights(zmp=2000, velocity=150, acceleration=0.02, jerk=1).");
+  def_copy(weights_class);
+  weights_class
       .def(py::init([](const py::kwargs& kw) {
         auto w = py::cast(Weights{});
         set_from_kwargs(w, kw);
@@ -262,11 +265,13 @@ void bind_model(py::module_& m) {
         return repr_fields(self, {"zmp", "velocity", "acceleration", "jerk"});
       });
 
-  py::class_<InitialState>(
+  py::class_<InitialState> initial_class(
       m, "InitialState",
       "The state at sample 0 in ZMP form and the height h = c^z / g [s^2] it is measured at."
       "\n\nInitialState(h=0, zmp=(0, 0), velocity=(0, 0), acceleration=(0, 0)); vectors are "
-      "(2,) arrays (x, y).")
+      "(2,) arrays (x, y).");
+  def_copy(initial_class);
+  initial_class
       .def(py::init([](const py::kwargs& kw) {
         auto s = py::cast(InitialState{});
         set_from_kwargs(s, kw);

@@ -156,6 +156,7 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
            })
       .def("copy", [](const ActiveSet& s) { return ActiveSet(s); })
       .def("__copy__", [](const ActiveSet& s) { return ActiveSet(s); })
+      .def("__deepcopy__", [](const ActiveSet& s, const py::dict&) { return ActiveSet(s); })
       .def("__repr__", [](const ActiveSet& s) {
         return "<zmpc.ActiveSet with " + std::to_string(s.samples()) + " samples, " +
                std::to_string(s.count()) + " active>";
@@ -187,6 +188,7 @@ Carried from one control step to the next to hot-start ActiveSetSolver.)doc")
       m, "ActiveSetSettings",
       "Settings of ActiveSetSolver (the C++ fields; ActiveSetSettings(**fields)). Presets: "
       "ActiveSetSettings.exact(), ActiveSetSettings.paper_approximate().");
+  def_copy(as_settings);
   py::enum_<ActiveSetSettings::Mode>(as_settings, "Mode")
       .value("exact", ActiveSetSettings::Mode::exact,
              "remove constraints with wrong-signed multipliers until the KKT conditions hold")
@@ -299,9 +301,10 @@ problem is status invalid_problem with info.message, never an exception.)doc");
   def_solver_common<ActiveSetSolver>(as_solver);
 
   // --- DenseSolver -------------------------------------------------------------------------
-  py::class_<DenseSettings>(m, "DenseSettings",
-                            "Settings of DenseSolver (the C++ fields; DenseSettings(**fields)).")
-      .def(py::init(&settings_from_kwargs<DenseSettings>))
+  py::class_<DenseSettings> dense_settings(
+      m, "DenseSettings", "Settings of DenseSolver (the C++ fields; DenseSettings(**fields)).");
+  def_copy(dense_settings);
+  dense_settings.def(py::init(&settings_from_kwargs<DenseSettings>))
       .def_property("max_iterations", field_get(&DenseSettings::max_iterations),
                     field_set(&DenseSettings::max_iterations, "DenseSettings.max_iterations"))
       .def_property(

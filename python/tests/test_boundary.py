@@ -426,3 +426,16 @@ def test_a_scenario_changed_in_code_gets_the_readers_ranges(change, field):
     sc = walking.load_scenario(SCENARIOS / "straight.yaml")
     change(sc)
     one_line_error(ValueError, lambda: walking.simulate(sc), "scenario: " + field + " = ")
+
+
+def test_value_types_copy_and_deepcopy():
+    import copy
+    values = [zmpc.Weights(zmp=3.0), zmpc.InitialState(h=0.05),
+              zmpc.ActiveSetSettings(max_iterations=7), zmpc.DenseSettings(kkt_tolerance=1e-7),
+              zmpc.ActiveSet(4)]
+    if zmpc.HAVE_INTERIOR_POINT:
+        values.append(zmpc.InteriorPointSettings(max_iterations=9))
+    for v in values:
+        for c in (copy.copy(v), copy.deepcopy(v)):
+            assert type(c) is type(v) and c is not v
+            assert repr(c) == repr(v)

@@ -8,8 +8,8 @@ target_link_libraries(test_bench_json PRIVATE nlohmann_json::nlohmann_json)
 # generous TIMEOUT (it takes well under a minute on an idle 2-core machine).
 if(TARGET zmpc_cli)
   add_executable(test_bench_cli test_bench_cli.cpp)
-  target_link_libraries(test_bench_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
-                        zmpc_warnings)
+  target_link_libraries(test_bench_cli PRIVATE zmpc_test_support GTest::gtest_main
+                        nlohmann_json::nlohmann_json zmpc_warnings)
   add_dependencies(test_bench_cli zmpc_cli)
   target_compile_definitions(test_bench_cli PRIVATE ZMPC_CLI="$<TARGET_FILE:zmpc_cli>"
                              ZMPC_BENCH_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_bench.py")

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -16,21 +15,14 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using zmpc::test::CliRun;
+using zmpc::test::slurp;
+using zmpc::test::valid_utf8;
 
 fs::path scratch(const std::string& tag) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("zmpc_cli_edges_" + tag);
@@ -45,48 +37,12 @@ std::string quoted(const fs::path& p) { return quoted(p.string()); }
 /// Runs `sh -c SCRIPT` where $Z is the zmpc executable; stdout and stderr are captured
 /// unless the script redirects them itself.
 CliRun run(const std::string& script, const fs::path& dir) {
-  const std::string cmd = "Z=" + quoted(std::string(ZMPC_CLI)) + "; { " + script + "; } > " +
-                          quoted(dir / "stdout") + " 2> " + quoted(dir / "stderr");
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "stdout");
-  r.err = slurp(dir / "stderr");
-  return r;
+  return zmpc::test::run_shell("Z=" + quoted(std::string(ZMPC_CLI)) + "; " + script, dir);
 }
 
 /// Exactly one line.
 bool one_line(const std::string& s) {
   return !s.empty() && s.back() == '\n' && std::count(s.begin(), s.end(), '\n') == 1;
-}
-
-bool valid_utf8(const std::string& s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c < 0x80) {
-      ++i;
-      continue;
-    }
-    std::size_t n = 0;
-    unsigned lo = 0x80, hi = 0xbf;
-    if (c >= 0xc2 && c <= 0xdf) n = 1;
-    else if (c == 0xe0) n = 2, lo = 0xa0;
-    else if (c >= 0xe1 && c <= 0xec) n = 2;
-    else if (c == 0xed) n = 2, hi = 0x9f;
-    else if (c >= 0xee && c <= 0xef) n = 2;
-    else if (c == 0xf0) n = 3, lo = 0x90;
-    else if (c >= 0xf1 && c <= 0xf3) n = 3;
-    else if (c == 0xf4) n = 3, hi = 0x8f;
-    else return false;
-    if (s.size() - i - 1 < n) return false;
-    for (std::size_t k = 1; k <= n; ++k) {
-      const auto d = static_cast<unsigned char>(s[i + k]);
-      if (d < (k == 1 ? lo : 0x80u) || d > (k == 1 ? hi : 0xbfu)) return false;
-    }
-    i += n + 1;
-  }
-  return true;
 }
 
 const std::string kData = ZMPC_CLI_DATA;

@@ -15,12 +15,14 @@
 #include <string>
 #include <thread>
 
+#include "cli_run.hpp"
 #include "zmpc/walking/scenario.hpp"
 
 namespace zmpc::walking {
 namespace {
 
 namespace fs = std::filesystem;
+using test::valid_utf8;
 
 const char* const kBase = R"(name: base
 robot:
@@ -59,35 +61,6 @@ std::string error_of(const std::string& text) {
 }
 
 /// Whether `s` is well-formed UTF-8 (no overlongs, surrogates or values above U+10FFFF).
-bool valid_utf8(const std::string& s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c < 0x80) {
-      ++i;
-      continue;
-    }
-    std::size_t n = 0;
-    unsigned lo = 0x80, hi = 0xbf;
-    if (c >= 0xc2 && c <= 0xdf) n = 1;
-    else if (c == 0xe0) n = 2, lo = 0xa0;
-    else if (c >= 0xe1 && c <= 0xec) n = 2;
-    else if (c == 0xed) n = 2, hi = 0x9f;
-    else if (c >= 0xee && c <= 0xef) n = 2;
-    else if (c == 0xf0) n = 3, lo = 0x90;
-    else if (c >= 0xf1 && c <= 0xf3) n = 3;
-    else if (c == 0xf4) n = 3, hi = 0x8f;
-    else return false;
-    if (s.size() - i - 1 < n) return false;
-    for (std::size_t k = 1; k <= n; ++k) {
-      const auto d = static_cast<unsigned char>(s[i + k]);
-      if (d < (k == 1 ? lo : 0x80u) || d > (k == 1 ? hi : 0xbfu)) return false;
-    }
-    i += n + 1;
-  }
-  return true;
-}
-
 TEST(ScenarioInput, ASecondDocumentIsRejectedNamingItsLine) {
   const std::string text = std::string(kBase) + "---\nrobot: {com_height: .nan}\nbogus: [x\n";
   const std::string e = error_of(text);

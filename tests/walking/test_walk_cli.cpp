@@ -5,43 +5,23 @@
 
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "cli_run.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using zmpc::test::CliRun;
+using zmpc::test::slurp;
 
 CliRun zmpc(const std::string& args, const std::string& tag) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("zmpc_cli_" + tag);
-  fs::create_directories(dir);
-  const std::string cmd = std::string("'") + ZMPC_CLI + "' " + args + " > '" +
-                          (dir / "stdout").string() + "' 2> '" + (dir / "stderr").string() +
-                          "'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "stdout");
-  r.err = slurp(dir / "stderr");
-  return r;
+  return zmpc::test::run_shell("'" + std::string(ZMPC_CLI) + "' " + args,
+                               fs::path(::testing::TempDir()) / ("zmpc_cli_" + tag));
 }
 
 fs::path fresh_dir(const std::string& tag) {

@@ -132,7 +132,8 @@ void add_walk_command(CLI::App& app) {
       "walk",
       "Walk a footstep plan in closed loop, one QP per control step; writes trajectory.csv, "
       "footsteps.csv, solver.csv, summary.json and plots into --out. Exit 3 if it fell.");
-  cmd->add_option("scenario", options->scenario, "scenario file (YAML, docs/walking.md); - reads standard input")
+  cmd->add_option("scenario", options->scenario,
+                  "scenario file (YAML, docs/walking.md); - reads standard input")
       ->required();
   cmd->add_option("-o,--out", options->out, "output directory (created if missing)")
       ->required();

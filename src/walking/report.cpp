@@ -15,6 +15,8 @@
 #include <string>
 #include <system_error>
 
+#include "zmpc/io/text.hpp"
+
 #ifndef ZMPC_PLOT_SCRIPT_SOURCE
 #define ZMPC_PLOT_SCRIPT_SOURCE ""
 #endif
@@ -271,10 +273,13 @@ std::string summary_text(const Scenario& sc, const WalkSummary& s) {
   char buf[1024];
   const TickRecord& f = s.final_state;
   std::string out;
+  // The name comes from the file: escaped, so that it cannot drive the terminal, and short.
+  const std::string name =
+      printable_text(shortened_text(sc.name.empty() ? sc.source : sc.name, 200));
   std::snprintf(buf, sizeof buf,
                 "%s: %s after %.3f s, %zu footsteps, %d QPs (%s, N = %d): %d solved, %d "
                 "failed\n",
-                sc.name.empty() ? sc.source.c_str() : sc.name.c_str(),
+                name.c_str(),
                 s.fell ? "FELL" : (s.finished_plan ? "walked to the end" : "stopped"),
                 to_seconds(f.t), sc.footsteps.size(), s.qps, sc.solver.label().c_str(),
                 sc.preview.samples, s.solved, s.failures);

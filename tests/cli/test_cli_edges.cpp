@@ -164,6 +164,23 @@ TEST(CliWalk, AFallWithUnsolvedQpsIsOneLine) {
 
 // --- F: scenarios that are not regular files; stdout write errors ----------------------
 
+// The scenario's name goes into the summary on stdout: a control sequence in it (a YAML
+// "\e" escape) is printed escaped, not sent to the terminal.
+TEST(CliWalk, TheNameInTheSummaryIsEscaped) {
+  const fs::path dir = scratch("name_escape");
+  std::string text = slurp(std::string(ZMPC_EXAMPLES_DIR) + "/straight.yaml");
+  const std::size_t at = text.find("name: straight");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 14, "name: \"bad\\e[31mname\"");
+  std::ofstream(dir / "scenario.yaml") << text;
+  const CliRun r = run("$Z walk " + quoted(dir / "scenario.yaml") + " --out " +
+                           quoted(dir / "out") + " --no-plots",
+                       dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.rfind("bad\\x1b[31mname: walked to the end", 0), 0u) << r.out;
+}
+
 TEST(CliWalk, ADirectoryIsNotAScenario) {
   const fs::path dir = scratch("dir_scenario");
   const CliRun r = run("$Z walk " + quoted(dir) + " --out " + quoted(dir / "out") + " -q", dir);

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "zmpc/io/problem_json.hpp"  // read_text_file
 #include "zmpc/io/text.hpp"
 
 namespace zmpc::walking {
@@ -778,27 +779,7 @@ Scenario load_scenario(const std::string& path) {
     throw std::invalid_argument(name + ": " + std::to_string(st.st_size) +
                                 " bytes: larger than the limit of " +
                                 std::to_string(kMaxScenarioBytes));
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) throw std::invalid_argument(name + ": cannot open: " + std::strerror(errno));
-  std::string text;
-  char buffer[1 << 16];
-  bool too_large = false;
-  for (;;) {
-    const std::size_t got = std::fread(buffer, 1, sizeof buffer, f);
-    if (text.size() + got > kMaxScenarioBytes) {
-      too_large = true;
-      break;
-    }
-    text.append(buffer, got);
-    if (got < sizeof buffer) break;
-  }
-  const int error = std::ferror(f) ? errno : 0;
-  std::fclose(f);
-  if (too_large)
-    throw std::invalid_argument(name + ": larger than the limit of " +
-                                std::to_string(kMaxScenarioBytes) + " bytes");
-  if (error != 0) throw std::invalid_argument(name + ": cannot read: " + std::strerror(error));
-  return parse_scenario(text, path);
+  return parse_scenario(read_text_file(path, kMaxScenarioBytes), path);
 }
 
 }  // namespace zmpc::walking

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -11,10 +12,12 @@ HeightProfile::HeightProfile(std::vector<Knot> knots, Interpolation interpolatio
     : knots_(std::move(knots)), interpolation_(interpolation) {
   if (knots_.empty()) throw std::invalid_argument("height profile: no knots");
   for (std::size_t i = 0; i < knots_.size(); ++i) {
-    if (!(std::isfinite(knots_[i].z) && knots_[i].z > 0.0))
-      throw std::invalid_argument("height knot " + std::to_string(i) + ": z = " +
-                                  std::to_string(knots_[i].z) +
+    if (!(std::isfinite(knots_[i].z) && knots_[i].z > 0.0)) {
+      char z[32];
+      std::snprintf(z, sizeof z, "%.17g", knots_[i].z);
+      throw std::invalid_argument("height knot " + std::to_string(i) + ": z = " + z +
                                   ": height must be positive and finite");
+    }
     if (i > 0 && knots_[i].t <= knots_[i - 1].t)
       throw std::invalid_argument("height knot " + std::to_string(i) +
                                   ": times must increase strictly");

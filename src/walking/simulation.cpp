@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -72,10 +73,10 @@ bool finite(const Solution& s) {
 // scenario built or changed in code (the Python bindings) gets the same one-line refusal
 // instead of a walk of invalid QPs or a NaN fall test. std::invalid_argument.
 void check_in_range(double v, double lo, double hi, const std::string& field) {
-  if (!(v >= lo && v <= hi))  // NaN fails too
-    throw std::invalid_argument("scenario: " + field + " = " + std::to_string(v) +
-                                ": must lie in [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
+  if (v >= lo && v <= hi) return;  // NaN fails
+  char buf[160];
+  std::snprintf(buf, sizeof buf, " = %.17g: must lie in [%g, %g]", v, lo, hi);
+  throw std::invalid_argument("scenario: " + field + buf);
 }
 const Scenario& checked(const Scenario& sc) {
   const double kMaxWeight = ProblemLimits{}.max_weight;  // as the reader

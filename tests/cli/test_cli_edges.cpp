@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli_run.hpp"
+#include "csv.hpp"
 
 namespace {
 
@@ -95,48 +96,28 @@ TEST(CliOutput, SolveIntoADirectoryFailsInOneLine) {
 
 // --- B: solver.csv rows of QPs without a solution --------------------------------------
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) out.push_back(field);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 TEST(CliWalk, SolverCsvLeavesUndefinedNumbersEmpty) {
   const fs::path dir = scratch("invalid_rows");
   const CliRun r = run("$Z walk " + quoted(kData + "/walk_invalid_problem_rows.yaml") +
                            " --out " + quoted(dir / "out") + " --no-plots -q",
                        dir);
   EXPECT_EQ(r.exit_code, 3) << r.err;
-  std::ifstream csv(dir / "out" / "solver.csv");
-  std::string line;
-  ASSERT_TRUE(std::getline(csv, line));
-  const std::vector<std::string> header = split(line);
-  const auto column = [&](const char* name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
-                                    header.begin());
-  };
-  const std::size_t status = column("status"), objective = column("objective"),
-                    kkt = column("kkt_relative");
-  ASSERT_LT(kkt, header.size());
+  const zmpc::test::Csv csv = zmpc::test::read_csv((dir / "out" / "solver.csv").string());
+  ASSERT_TRUE(csv.has("status") && csv.has("objective") && csv.has("kkt_relative"));
   int invalid = 0;
-  while (std::getline(csv, line)) {
-    const std::vector<std::string> f = split(line);
-    ASSERT_EQ(f.size(), header.size()) << line;
-    for (const std::string& x : f) {
-      EXPECT_EQ(x.find("inf"), std::string::npos) << line;
-      EXPECT_EQ(x.find("nan"), std::string::npos) << line;
+  for (std::size_t i = 0; i < csv.size(); ++i) {
+    for (const std::string& x : csv.rows[i]) {
+      EXPECT_EQ(x.find("inf"), std::string::npos) << "row " << i;
+      EXPECT_EQ(x.find("nan"), std::string::npos) << "row " << i;
     }
     // Rows of QPs rejected before a solve: no objective, no residual (empty, not inf).
-    if (f[status] == "invalid_problem") {
+    if (csv.text(i, "status") == "invalid_problem") {
       ++invalid;
-      EXPECT_EQ(f[objective], "") << line;
-      EXPECT_EQ(f[kkt], "") << line;
+      EXPECT_EQ(csv.text(i, "objective"), "") << "row " << i;
+      EXPECT_EQ(csv.text(i, "kkt_relative"), "") << "row " << i;
     }
-    if (f[status] == "solved") {
-      EXPECT_NE(f[objective], "") << line;
+    if (csv.text(i, "status") == "solved") {
+      EXPECT_NE(csv.text(i, "objective"), "") << "row " << i;
     }
   }
   EXPECT_GT(invalid, 0);

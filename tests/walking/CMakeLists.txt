@@ -1,7 +1,7 @@
 zmpc_add_test(test_walking_scenario test_scenario.cpp)
 zmpc_add_test(test_walking_plan test_plan.cpp)
 zmpc_add_test(test_walking_preview test_preview.cpp)
-zmpc_add_test(test_walking_closed_loop test_closed_loop.cpp csv.cpp)
+zmpc_add_test(test_walking_closed_loop test_closed_loop.cpp)
 # The closed-loop test walks every shipped example.
 target_link_libraries(test_walking_closed_loop PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_walking_closed_loop PRIVATE

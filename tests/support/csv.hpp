@@ -1,12 +1,12 @@
 #pragma once
-// A small CSV reader for the closed-loop tests: they check `zmpc walk`'s outputs from the
+// A small CSV reader for the tests of `zmpc walk`: they check its outputs from the
 // files alone.
 
 #include <map>
 #include <string>
 #include <vector>
 
-namespace zmpc::walking::test {
+namespace zmpc::test {
 
 struct Csv {
   std::vector<std::string> header;
@@ -23,4 +23,4 @@ struct Csv {
 /// Throws std::runtime_error on a missing file or a row of the wrong width.
 Csv read_csv(const std::string& path);
 
-}  // namespace zmpc::walking::test
+}  // namespace zmpc::test

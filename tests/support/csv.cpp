@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace zmpc::walking::test {
+namespace zmpc::test {
 namespace {
 
 std::vector<std::string> split(const std::string& line) {
@@ -53,4 +53,4 @@ Csv read_csv(const std::string& path) {
   return csv;
 }
 
-}  // namespace zmpc::walking::test
+}  // namespace zmpc::test

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <initializer_list>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,10 @@ std::string SolverChoice::label() const {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// YAML's explicit tags !!float, !!int and !!bool, as yaml-cpp resolves them.
+constexpr const char* kFloatTag = "tag:yaml.org,2002:float";
+constexpr const char* kIntTag = "tag:yaml.org,2002:int";
+constexpr const char* kBoolTag = "tag:yaml.org,2002:bool";
 
 std::string fmt(double v) {
   char buf[40];
@@ -84,17 +89,32 @@ class Field {
     if (!node_.IsScalar()) fail(std::string("must be ") + expected);
     return node_.Scalar();
   }
+  /// A plain scalar, or one with an explicit tag of `tags` (yaml-cpp tags a plain scalar
+  /// "?" and a quoted one "!").
+  const std::string& typed_scalar(const char* expected,
+                                  std::initializer_list<const char*> tags) const {
+    const std::string& s = scalar(expected);
+    const std::string& tag = node_.Tag();
+    if (tag == "!") fail(std::string("must be ") + expected + ", not a quoted string");
+    if (tag != "?" && std::none_of(tags.begin(), tags.end(),
+                                   [&](const char* t) { return tag == t; }))
+      fail(std::string("must be ") + expected + " (not tagged " + printable(shortened(tag)) + ")");
+    return s;
+  }
+  /// A number as YAML 1.2's core schema writes one in decimal, plain (or tagged !!float /
+  /// !!int): quoted strings, other tags, hex, octal and surrounding blanks are refused, as
+  /// the JSON reader refuses them.
   double number() const {
-    const std::string& s = scalar("a number");
+    const std::string& s = typed_scalar("a number", {kFloatTag, kIntTag});
     std::string lower(s);
     std::transform(lower.begin(), lower.end(), lower.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (lower == ".inf" || lower == "+.inf" || lower == "-.inf" || lower == ".nan")
       fail("must be finite");
+    static const std::regex kDecimal(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
+    if (!std::regex_match(s, kDecimal)) fail("must be a number");
     errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size()) fail("must be a number");
+    const double v = std::strtod(s.c_str(), nullptr);
     if (!std::isfinite(v)) fail("must be finite");
     if (errno == ERANGE && v != 0.0) fail("out of range");
     return v;
@@ -115,17 +135,17 @@ class Field {
     return v;
   }
   long long integer(long long lo, long long hi) const {
-    const std::string& s = scalar("an integer");
+    const std::string& s = typed_scalar("an integer", {kIntTag});
+    static const std::regex kInteger("[-+]?[0-9]+");
+    if (!std::regex_match(s, kInteger)) fail("must be an integer");
     errno = 0;
-    char* end = nullptr;
-    const long long v = std::strtoll(s.c_str(), &end, 10);
-    if (s.empty() || end != s.c_str() + s.size()) fail("must be an integer");
+    const long long v = std::strtoll(s.c_str(), nullptr, 10);
     if (errno == ERANGE || v < lo || v > hi)
       fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return v;
   }
   bool boolean() const {
-    const std::string& s = scalar("true or false");
+    const std::string& s = typed_scalar("true or false", {kBoolTag});
     if (s == "true" || s == "True" || s == "TRUE") return true;
     if (s == "false" || s == "False" || s == "FALSE") return false;
     fail("must be true or false");

@@ -60,7 +60,6 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-/// Whether `s` is well-formed UTF-8 (no overlongs, surrogates or values above U+10FFFF).
 TEST(ScenarioInput, ASecondDocumentIsRejectedNamingItsLine) {
   const std::string text = std::string(kBase) + "---\nrobot: {com_height: .nan}\nbogus: [x\n";
   const std::string e = error_of(text);
@@ -98,6 +97,53 @@ TEST(ScenarioInput, RealNestingIsStillRefused) {
   EXPECT_NE(error_of("a: x\n  '\nb: " + deep + close + "\nc: '\n").find(nesting),
             std::string::npos);
   EXPECT_NE(error_of("a: \"x\n" + deep + "\"\n").find(nesting), std::string::npos);
+}
+
+// Numbers as YAML 1.2's core schema reads them (decimal, plain), as strict as the JSON
+// reader: a quoted "0.8" is a string there and here.
+TEST(ScenarioInput, NumbersAreDecimalPlainScalars) {
+  const auto com = [](const std::string& v) {
+    return error_of(replaced("com_height: 0.8", "com_height: " + v));
+  };
+  for (const char* ok : {"0.8", "+0.8", ".8", "8e-1", "0.8E0", "!!float 0.8", "!!int 1"})
+    EXPECT_EQ(com(ok), "") << ok;
+  EXPECT_NE(com("'0.8'").find("robot.com_height = 0.8: must be a number, not a quoted string"),
+            std::string::npos)
+      << com("'0.8'");
+  EXPECT_NE(com("\"0.8\"").find("not a quoted string"), std::string::npos);
+  EXPECT_NE(com("!!str 0.8").find("must be a number (not tagged tag:yaml.org,2002:str)"),
+            std::string::npos)
+      << com("!!str 0.8");
+  EXPECT_NE(com("!mine 0.8").find("(not tagged !mine)"), std::string::npos);
+  for (const char* bad : {"0x1p-1", "0x10", "0o7", "inf", "nan", "infinity", "1e", "1.2.3",
+                          "0.8m", "1_000"}) {
+    const std::string e = com(bad);
+    EXPECT_NE(e.find(std::string("robot.com_height = ") + bad + ": must be a number"),
+              std::string::npos)
+        << bad << ": " << e;
+  }
+  EXPECT_NE(com(".inf").find("must be finite"), std::string::npos);
+  EXPECT_NE(com("1e999").find("must be finite"), std::string::npos);
+
+  const auto samples = [](const std::string& v) {
+    return error_of(replaced("samples: 75", "samples: " + v));
+  };
+  for (const char* ok : {"75", "+75", "075", "!!int 75"}) EXPECT_EQ(samples(ok), "") << ok;
+  for (const char* bad : {"7.5e1", "75.0", "0x4b", "1e2"})
+    EXPECT_NE(samples(bad).find("preview.samples = " + std::string(bad) + ": must be an integer"),
+              std::string::npos)
+        << bad << ": " << samples(bad);
+  EXPECT_NE(samples("'75'").find("must be an integer, not a quoted string"), std::string::npos);
+  EXPECT_NE(samples("!!float 75").find("(not tagged tag:yaml.org,2002:float)"),
+            std::string::npos);
+
+  const std::string check = std::string(kBase) + "solver:\n  name: as\n  check_kkt: ";
+  EXPECT_EQ(error_of(check + "false\n"), "");
+  EXPECT_EQ(error_of(check + "!!bool true\n"), "");
+  EXPECT_NE(error_of(check + "'false'\n").find("solver.check_kkt = false: must be true or "
+                                               "false, not a quoted string"),
+            std::string::npos)
+      << error_of(check + "'false'\n");
 }
 
 TEST(ScenarioInput, MessagesAreValidUtf8) {

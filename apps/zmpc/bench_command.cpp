@@ -108,6 +108,7 @@ void run(BenchCliOptions& o) {
     std::fprintf(stderr, "zmpc bench: %s\n", line.c_str());
   };
   check_sizes(o.bench);
+  bench::check_bench_outputs(o.out);  // before minutes of benchmarking, not after
   const bench::BenchResult result = bench::run_bench(o.bench);  // invalid options: exit 2
   const std::string path = bench::write_bench_json(result, o.out);
   Warnings warnings;

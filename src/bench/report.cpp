@@ -8,10 +8,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
+
+#include "zmpc/io/problem_json.hpp"  // write_text_file, require_replaceable
+#include "zmpc/io/text.hpp"
 
 namespace zmpc::bench {
 
@@ -316,23 +318,27 @@ std::string bench_table(const BenchResult& r) {
   return o;
 }
 
-std::string write_bench_json(const BenchResult& result, const std::string& directory) {
+void check_bench_outputs(const std::string& directory) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  const fs::file_status st = fs::status(directory, ec);
+  if (fs::exists(st) && !fs::is_directory(st))
+    throw std::runtime_error(printable_text(directory) + ": exists and is not a directory");
+  for (const char* name : kBenchOutputs) require_replaceable((fs::path(directory) / name).string());
+  require_replaceable((fs::path(directory) / "bench.json.tmp").string());
+}
+
+std::string write_bench_json(const BenchResult& result, const std::string& directory) {
+  namespace fs = std::filesystem;
+  check_bench_outputs(directory);
+  std::error_code ec;
   fs::create_directories(directory, ec);
-  if (ec) throw std::runtime_error(directory + ": cannot create the directory: " + ec.message());
-  const fs::path path = fs::path(directory) / "bench.json";
-  const fs::path partial = fs::path(directory) / "bench.json.partial";
-  {
-    std::ofstream f(partial);
-    if (!f) throw std::runtime_error(partial.string() + ": cannot write");
-    f << bench_json(result);
-    f.flush();
-    if (!f) throw std::runtime_error(partial.string() + ": write failed");
-  }
-  fs::rename(partial, path, ec);
-  if (ec) throw std::runtime_error(path.string() + ": cannot rename: " + ec.message());
-  return path.string();
+  if (ec)
+    throw std::runtime_error(printable_text(directory) +
+                             ": cannot create the directory: " + ec.message());
+  const std::string path = (fs::path(directory) / "bench.json").string();
+  write_text_file(path, bench_json(result));
+  return path;
 }
 
 std::string find_bench_plot_script(const std::string& explicit_path) {

@@ -1,5 +1,6 @@
 #include "zmpc/io/problem_json.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -701,8 +702,16 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   return text;
 }
 
+void require_replaceable(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    throw std::runtime_error(printable_text(path) +
+                             ": exists and is not a regular file: not replaced");
+}
+
 void write_text_file(const std::string& path, std::string_view text) {
   const std::string tmp = path + ".tmp";
+  require_replaceable(tmp);  // a FIFO would block fopen; a symlink would be renamed to PATH
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) write_failed(path, tmp, errno, false);
   if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0 ||

@@ -15,6 +15,7 @@
 #include <string>
 #include <system_error>
 
+#include "zmpc/io/problem_json.hpp"  // require_replaceable
 #include "zmpc/io/text.hpp"
 
 #ifndef ZMPC_PLOT_SCRIPT_SOURCE
@@ -126,15 +127,8 @@ WalkSummary write_walk(const Scenario& scenario, const std::string& directory) {
   // Only regular files are replaced: a symlink, FIFO, device or directory of the same name
   // is not ours to remove or rename over.
   for (const char* name : names) {
-    const fs::file_status st = fs::symlink_status(dir / name, ec);
-    if (fs::exists(st) && !fs::is_regular_file(st))
-      throw std::runtime_error((dir / name).string() +
-                               ": exists and is not a regular file: not replaced");
-    const fs::file_status partial_st =
-        fs::symlink_status(dir / (std::string(name) + ".partial"), ec);
-    if (fs::exists(partial_st) && !fs::is_regular_file(partial_st))
-      throw std::runtime_error((dir / name).string() +
-                               ".partial: exists and is not a regular file: not replaced");
+    require_replaceable((dir / name).string());
+    require_replaceable((dir / name).string() + ".partial");
   }
   for (const char* name : names) fs::remove(dir / name, ec);
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -133,6 +135,45 @@ TEST(BenchJson, TableAndFile) {
   std::ifstream in(path);
   const json j = json::parse(in);
   EXPECT_EQ(j["figures"].size(), json::parse(bench_json(small_run()))["figures"].size());
+}
+
+// bench.json and the plots are replaced only when they are regular files (as `zmpc walk`'s
+// outputs): a FIFO, a symlink or a directory of the same name stays as it is.
+TEST(BenchJson, OutputsThatAreNotRegularFilesAreRefused) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "zmpc_bench_outputs";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto message = [&](const std::string& out) {
+    try {
+      write_bench_json(small_run(), out);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  ASSERT_EQ(::mkfifo((dir / "bench.json").c_str(), 0600), 0);
+  EXPECT_EQ(message(dir.string()),
+            (dir / "bench.json").string() + ": exists and is not a regular file: not replaced");
+  EXPECT_TRUE(fs::is_fifo(dir / "bench.json"));
+  fs::remove(dir / "bench.json");
+  std::ofstream(dir / "elsewhere") << "keep";
+  fs::create_symlink("elsewhere", dir / "scaling.png");
+  EXPECT_NE(message(dir.string()).find("scaling.png: exists and is not a regular file"),
+            std::string::npos);
+  fs::remove(dir / "scaling.png");
+  fs::create_directories(dir / "bench.json.tmp");
+  EXPECT_NE(message(dir.string()).find("bench.json.tmp: exists and is not a regular file"),
+            std::string::npos);
+  fs::remove(dir / "bench.json.tmp");
+  EXPECT_FALSE(fs::exists(dir / "bench.json"));
+  EXPECT_EQ(message((dir / "elsewhere").string()),
+            (dir / "elsewhere").string() + ": exists and is not a directory");
+  // Regular files are replaced.
+  std::ofstream(dir / "bench.json") << "old";
+  EXPECT_EQ(message(dir.string()), "");
+  std::ifstream in(dir / "bench.json");
+  EXPECT_NO_THROW(json::parse(in));
 }
 
 }  // namespace

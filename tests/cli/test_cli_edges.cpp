@@ -1,7 +1,8 @@
 // `zmpc` at the edges of its input and output: -o onto a symlink or a FIFO, solver.csv on
 // rows without a solution, one stderr line on a failing exit, scenarios that are not
 // regular files, stdout write errors, messages that stay valid UTF-8 and escaped, and
-// `bench --sizes` against the dense solver's capacity.
+// `bench --sizes` against the dense solver's capacity, and bench outputs that are not regular
+// files.
 
 #include <gtest/gtest.h>
 
@@ -241,6 +242,28 @@ TEST(CliBench, SizesAboveTheDenseLimitNameTheOption) {
   for (const char* part : {"--sizes", "3000", "2000", "dense", "--solvers"})
     EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "bench.json"));
+}
+
+// An output that is not ours to replace is named before the benchmark runs (one stderr
+// line, no progress lines before it), and stays as it is.
+TEST(CliBench, OutputsThatAreNotRegularFilesAreRefusedBeforeTheRun) {
+  const fs::path dir = scratch("bench_outputs");
+  fs::create_directories(dir / "out");
+  ASSERT_EQ(::mkfifo((dir / "out" / "fig1.png").c_str(), 0600), 0);
+  const CliRun r =
+      run("$Z bench --quick --no-scenarios --out " + quoted(dir / "out") + " --sizes 10", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("fig1.png: exists and is not a regular file: not replaced"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::is_fifo(dir / "out" / "fig1.png"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "bench.json"));
+  std::ofstream(dir / "file") << "keep";
+  const CliRun file = run("$Z bench --quick --out " + quoted(dir / "file"), dir);
+  EXPECT_EQ(file.exit_code, 2);
+  EXPECT_NE(file.err.find("file: exists and is not a directory"), std::string::npos) << file.err;
+  EXPECT_EQ(slurp(dir / "file"), "keep");
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -406,6 +408,28 @@ TEST_F(ProblemFile, WriteIsAtomic) {
   std::filesystem::create_directories(path("taken.json"));
   EXPECT_THROW(write_text_file(path("taken.json"), "x"), std::runtime_error);
   EXPECT_FALSE(std::filesystem::exists(path("taken.json.tmp")));
+}
+
+// PATH.tmp that is not a regular file is not ours: a FIFO would block the write, a symlink
+// would be renamed to PATH (and its target written).
+TEST_F(ProblemFile, WriteRefusesATmpThatIsNotARegularFile) {
+  namespace fs = std::filesystem;
+  write(path("target"), "keep");
+  fs::create_symlink("target", path("link.json.tmp"));
+  ASSERT_EQ(::mkfifo(path("fifo.json.tmp").c_str(), 0600), 0);
+  for (const char* name : {"link.json", "fifo.json"}) {
+    try {
+      write_text_file(path(name), "x");
+      ADD_FAILURE() << name << ": no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                path(name) + ".tmp: exists and is not a regular file: not replaced");
+    }
+    EXPECT_FALSE(fs::exists(fs::symlink_status(path(name))));
+  }
+  EXPECT_EQ(read_text_file(path("target")), "keep");
+  EXPECT_TRUE(fs::is_symlink(path("link.json.tmp")));
+  EXPECT_TRUE(fs::is_fifo(path("fifo.json.tmp")));
 }
 
 // A solution that is not a solver's: random jerks integrated through the dynamics (so the

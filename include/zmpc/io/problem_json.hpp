@@ -83,7 +83,12 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes = kMax
 
 /// Writes text to PATH.tmp, then renames it to PATH, so that PATH is either the complete new
 /// content or untouched; PATH.tmp is removed on failure. Throws std::runtime_error
-/// `PATH: cannot write: REASON`.
+/// `PATH: cannot write: REASON`, and that of require_replaceable for PATH.tmp.
 void write_text_file(const std::string& path, std::string_view text);
+
+/// Throws std::runtime_error `PATH: exists and is not a regular file: not replaced` when PATH
+/// names a symlink, FIFO, device, socket or directory (lstat): what a file of our own may be
+/// renamed over or truncated without touching anything else.
+void require_replaceable(const std::string& path);
 
 }  // namespace zmpc

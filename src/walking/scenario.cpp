@@ -755,6 +755,12 @@ Scenario parse_text(const std::string& text, const std::string& source) {
           " s) is not shorter than single_support (" +
           fmt(to_seconds(sc.timing.single_support)) +
           " s): a footstep freezes before its swing starts");
+    // About 0.43 kB of trajectory.csv and solver.csv per control step (the paper's walk).
+    if (steps > kLongWalkControlSteps)
+      sc.warnings.push_back("the walk lasts " + fmt(to_seconds(plan.end())) + " s, " +
+                            std::to_string(steps) + " control steps: expect about " +
+                            fmt(std::round(static_cast<double>(steps) * 0.43e-3)) +
+                            " MB of CSV output and a long run (plots are slow above 10^6 rows)");
     const double acc = sc.height.max_vertical_acceleration();
     if (acc > 0.05 * kGravity)
       sc.warnings.push_back("the height profile accelerates the CoM vertically by up to " +

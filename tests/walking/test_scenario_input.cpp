@@ -146,6 +146,22 @@ TEST(ScenarioInput, NumbersAreDecimalPlainScalars) {
       << error_of(check + "'false'\n");
 }
 
+// A walk of more than kLongWalkControlSteps control steps is valid, with a warning of the
+// size of its outputs (0.43 kB per step: 256 kB for the 595 steps of examples/straight.yaml).
+TEST(ScenarioInput, LongWalksAreWarnedOf) {
+  EXPECT_TRUE(parse_scenario(kBase, "walk.yaml").warnings.empty());
+  // 1 + 4 * 0.8 + 0.7 + 20000 s at 0.02 s: 1 000 245 control steps.
+  const Scenario s = parse_scenario(
+      replaced("final_double_support: 2.0", "final_double_support: 20000"), "walk.yaml");
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("control steps: expect about 430 MB of CSV output"),
+            std::string::npos)
+      << s.warnings[0];
+  EXPECT_TRUE(parse_scenario(replaced("final_double_support: 2.0", "final_double_support: 19990"),
+                             "walk.yaml")
+                  .warnings.empty());
+}
+
 TEST(ScenarioInput, MessagesAreValidUtf8) {
   const std::string bad = error_of(replaced("com_height: 0.8", "com_height: \"\xff\xfe\""));
   EXPECT_NE(bad.find("robot.com_height = \\xff\\xfe: must be a number"), std::string::npos)

@@ -76,6 +76,8 @@ inline constexpr std::size_t kMaxScenarioBytes = 4u << 20;
 inline constexpr int kMaxPreviewSamples = 10000;
 inline constexpr int kMaxFootsteps = 1000000;
 inline constexpr std::int64_t kMaxControlSteps = 100000000;
+/// Longer walks are valid but get a warning (their outputs take hundreds of megabytes).
+inline constexpr std::int64_t kLongWalkControlSteps = 1000000;
 
 /// Parses YAML text; `source` names it in messages (e.g. the file name).
 Scenario parse_scenario(const std::string& text, const std::string& source);

@@ -1,17 +1,22 @@
 #pragma once
 // Shared helpers of the Python bindings (docs/python.md): numpy <-> Eigen conversions with
-// shape checks that name the field, and the bind_* functions of the other files, one per
-// concept (model, solvers, io, walking), called by module.cpp.
+// shape checks that name the field, pickle states (def_pickle), and the bind_* functions of
+// the other files, one per concept (model, solvers, io, walking), called by module.cpp.
 //
 // Conventions: per-sample data is an (N, d) C-ordered float64 array, row k-1 for sample k,
 // which is exactly the memory of the library's d x N column-major Eigen matrices. Inputs
 // accept anything numpy converts to float64 (lists too). A wrong shape raises ValueError;
 // std::invalid_argument from the library becomes ValueError with the library's message.
 
+#include <array>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <tuple>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 #include <pybind11/eigen.h>
@@ -34,6 +39,10 @@ void bind_interior_point(py::module_& m);  // interior_point.cpp, when the solve
 void bind_io(py::module_& m);
 void bind_walking(py::module_& m);
 void bind_bench(py::module_& m);           // bench.cpp, when the bench runner is built
+
+/// KktResiduals' pickle state (model.cpp), nested in SolveInfo's (solvers.cpp).
+py::tuple kkt_residuals_state(const KktResiduals& r);
+KktResiduals kkt_residuals_from_state(const py::handle& state, const std::string& label);
 
 /// "(a, b)" of an array's shape, for messages.
 inline std::string shape_string(const py::array& a) {
@@ -257,6 +266,198 @@ auto field_get(D C::*pm) {
 template <class C, class D>
 auto field_set(D C::*pm, const char* label) {
   return [pm, label](C& self, const py::handle& v) { self.*pm = field_value<D>(v, label); };
+}
+
+// ---- pickle -------------------------------------------------------------------------------
+// A value type's pickle state is the tuple (format, field, ...) of plain Python data: float,
+// int, bool, str (enum names), tuples and numpy arrays. Restoring converts each field as its
+// setter does (field_value), so a wrong type or shape gives the setter's one-line message.
+
+/// The format leading every state; a type whose state changes bumps it, and an unknown
+/// format is refused.
+inline constexpr int kPickleFormat = 1;
+
+/// A tuple or list of exactly n items; TypeError / ValueError naming the label otherwise.
+inline py::sequence state_sequence(const py::handle& v, std::size_t n, const std::string& label) {
+  if (!py::isinstance<py::tuple>(v) && !py::isinstance<py::list>(v))
+    throw py::type_error(label + " = " + value_string(v) + ": expected a tuple of " +
+                         std::to_string(n) + " items, got " + type_name(v));
+  const auto s = py::reinterpret_borrow<py::sequence>(v);
+  if (s.size() != n)
+    throw py::value_error(label + ": expected " + std::to_string(n) + " items, got " +
+                          std::to_string(s.size()));
+  return s;
+}
+
+/// The items of a state: (format, names...) with format kPickleFormat, else a one-line
+/// TypeError / ValueError starting "LABEL state: " and showing the layout.
+inline py::sequence state_items(const py::handle& state, const std::string& label,
+                                const std::vector<const char*>& names) {
+  std::string layout = "(format";
+  for (const char* n : names) layout += std::string(", ") + n;
+  layout += ")";
+  if (!py::isinstance<py::tuple>(state) && !py::isinstance<py::list>(state))
+    throw py::type_error(label + " state: expected a tuple " + layout + ", got " +
+                         type_name(state));
+  const auto items = py::reinterpret_borrow<py::sequence>(state);
+  if (items.size() != names.size() + 1)
+    throw py::value_error(label + " state: " + std::to_string(items.size()) +
+                          " items, expected " + std::to_string(names.size() + 1) + " " + layout);
+  const long long format =
+      to_integer(items[0], (label + " state: format").c_str(),
+                 std::numeric_limits<long long>::min(), std::numeric_limits<long long>::max());
+  if (format != kPickleFormat)
+    throw py::value_error(label + " state: format " + std::to_string(format) +
+                          " is not supported (this zmpc reads format " +
+                          std::to_string(kPickleFormat) + ")");
+  return items;
+}
+
+template <class T>
+struct StdArray : std::false_type {};
+template <class T, std::size_t N>
+struct StdArray<std::array<T, N>> : std::true_type {};
+
+/// A field's value as plain data: enums by name, fixed vectors and arrays as tuples.
+template <class D>
+py::object to_state(const D& v) {
+  if constexpr (std::is_enum_v<D>) {
+    return py::cast(v).attr("name");
+  } else if constexpr (FixedVector<D>::value) {
+    py::tuple t(FixedVector<D>::size);
+    for (int i = 0; i < FixedVector<D>::size; ++i)
+      t[static_cast<std::size_t>(i)] = py::float_(v(i));
+    return t;
+  } else if constexpr (std::is_same_v<D, FootstepShare>) {
+    return py::make_tuple(v.index, v.share);
+  } else if constexpr (StdArray<D>::value) {
+    py::tuple t(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) t[i] = to_state(v[i]);
+    return t;
+  } else {
+    return py::cast(v);
+  }
+}
+
+/// The inverse of to_state, with field_value's conversions and messages.
+template <class D>
+D from_state(const py::handle& v, const std::string& label) {
+  if constexpr (std::is_enum_v<D>) {
+    const py::dict members = py::type::of<D>().attr("__members__");
+    std::string names;
+    for (const auto& item : members)
+      names += (names.empty() ? "" : ", ") + std::string(py::str(item.first));
+    if (!py::isinstance<py::str>(v))
+      throw py::type_error(label + " = " + value_string(v) + ": expected a name (" + names +
+                           "), got " + type_name(v));
+    if (!members.contains(v))
+      throw py::value_error(label + " = " + value_string(v) + ": expected one of " + names);
+    return members[v].template cast<D>();
+  } else if constexpr (std::is_same_v<D, FootstepShare>) {
+    const py::sequence s = state_sequence(v, 2, label);
+    return {field_value<int>(s[0], (label + ".index").c_str()),
+            field_value<double>(s[1], (label + ".share").c_str())};
+  } else if constexpr (StdArray<D>::value) {
+    const py::sequence s = state_sequence(v, std::tuple_size_v<D>, label);
+    D out;
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = from_state<typename D::value_type>(s[i], label + "[" + std::to_string(i) + "]");
+    return out;
+  } else {
+    return field_value<D>(v, label.c_str());
+  }
+}
+
+/// A struct member in a pickle state, named as its Python property.
+template <class C, class D>
+struct StateField {
+  const char* name;
+  D C::*member;
+};
+template <class C, class D>
+StateField<C, D> state_field(const char* name, D C::*member) {
+  return {name, member};
+}
+
+/// The state of a struct of plain fields: (format, field...) in the order given.
+template <class C, class... D>
+struct FieldState {
+  std::tuple<StateField<C, D>...> fields;
+
+  py::tuple get(const C& v) const {
+    return std::apply(
+        [&v](const auto&... f) { return py::make_tuple(kPickleFormat, to_state(v.*f.member)...); },
+        fields);
+  }
+  /// `label` names the value in messages ("Weights", "Problem.weights").
+  C set(const py::handle& state, const std::string& label) const {
+    const auto names =
+        std::apply([](const auto&... f) { return std::vector<const char*>{f.name...}; }, fields);
+    const py::sequence items = state_items(state, label, names);
+    C v{};
+    std::size_t i = 1;
+    std::apply(
+        [&](const auto&... f) {
+          ((v.*f.member = from_state<std::decay_t<decltype(v.*f.member)>>(
+                items[i++], label + "." + f.name)),
+           ...);
+        },
+        fields);
+    return v;
+  }
+};
+template <class C, class... D>
+FieldState<C, D...> field_state(StateField<C, D>... fields) {
+  return {{fields...}};
+}
+
+template <class T, class = void>
+struct HasValidate : std::false_type {};
+template <class T>
+struct HasValidate<T, std::void_t<decltype(std::declval<const T&>().validate())>>
+    : std::true_type {};
+
+/// An already bound class, to add methods to it.
+template <class T>
+py::class_<T> bound_class(const py::module_& m, const char* name) {
+  return py::reinterpret_borrow<py::class_<T>>(m.attr(name));
+}
+
+/// pickle support from C++ functions get(const C&) -> py::tuple and set(handle) -> C.
+/// __reduce__ makes every protocol go through cls.__new__ and __setstate__ (protocols 0 and
+/// 1 would otherwise make pybind11 abort in copyreg._reduce_ex).
+template <class C, class... Options, class Get, class Set>
+void def_pickle(py::class_<C, Options...> c, Get get, Set set) {
+  c.def(py::pickle([get](const C& v) -> py::object { return get(v); },
+                   [set](const py::object& state) { return set(state); }));
+  c.def("__reduce__", [](const py::object& self) {
+    return py::make_tuple(py::module_::import("copyreg").attr("__newobj__"),
+                          py::make_tuple(self.get_type()), self.attr("__getstate__")());
+  });
+}
+
+/// pickle support of a struct of plain fields. A type with validate() (the settings) pickles
+/// only valid values, checked before pickling and after unpickling: a solver would refuse
+/// it anyway, and a worker process that fails to unpickle its task never answers.
+template <class C, class... Options, class... D>
+void def_pickle(py::class_<C, Options...> c, const char* label, FieldState<C, D...> state) {
+  def_pickle(
+      c,
+      [state, label](const C& v) {
+        if constexpr (HasValidate<C>::value) {
+          try {
+            v.validate();
+          } catch (const std::invalid_argument& e) {
+            throw py::value_error(std::string("cannot pickle ") + label + ": " + e.what());
+          }
+        }
+        return state.get(v);
+      },
+      [state, label](const py::handle& h) {
+        C v = state.set(h, label);
+        if constexpr (HasValidate<C>::value) v.validate();
+        return v;
+      });
 }
 
 /// Sets attributes of `self` from keyword arguments; an unknown name raises TypeError, as

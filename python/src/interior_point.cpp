@@ -9,8 +9,34 @@
 
 namespace zmpc::python {
 
+namespace {
+
+using Settings = InteriorPointSettings;
+const auto settings_state = field_state(
+    state_field("method", &Settings::method),
+    state_field("max_iterations", &Settings::max_iterations),
+    state_field("stationarity_tolerance", &Settings::stationarity_tolerance),
+    state_field("dynamics_tolerance", &Settings::dynamics_tolerance),
+    state_field("complementarity_tolerance", &Settings::complementarity_tolerance),
+    state_field("bound_tolerance", &Settings::bound_tolerance),
+    state_field("refinement_steps", &Settings::refinement_steps),
+    state_field("step_fraction", &Settings::step_fraction),
+    state_field("initial_complementarity", &Settings::initial_complementarity),
+    state_field("barrier_initial", &Settings::barrier_initial),
+    state_field("barrier_decrease", &Settings::barrier_decrease),
+    state_field("centering_tolerance", &Settings::centering_tolerance),
+    state_field("barrier_final", &Settings::barrier_final),
+    state_field("armijo", &Settings::armijo), state_field("backtracking", &Settings::backtracking),
+    state_field("max_backtracking", &Settings::max_backtracking),
+    state_field("warm_start_margin", &Settings::warm_start_margin),
+    state_field("warm_start_complementarity", &Settings::warm_start_complementarity),
+    state_field("check_kkt", &Settings::check_kkt),
+    state_field("kkt_tolerance", &Settings::kkt_tolerance),
+    state_field("regularization", &Settings::regularization));
+
+}  // namespace
+
 void bind_interior_point(py::module_& m) {
-  using Settings = InteriorPointSettings;
   py::class_<Settings> settings(
       m, "InteriorPointSettings",
       "Settings of InteriorPointSolver (the C++ fields; InteriorPointSettings(**fields)). "
@@ -45,6 +71,9 @@ void bind_interior_point(py::module_& m) {
                               "InteriorPointSettings.complementarity_tolerance"))
       .def_property("bound_tolerance", field_get(&Settings::bound_tolerance),
                     field_set(&Settings::bound_tolerance, "InteriorPointSettings.bound_tolerance"))
+      .def_property(
+          "refinement_steps", field_get(&Settings::refinement_steps),
+          field_set(&Settings::refinement_steps, "InteriorPointSettings.refinement_steps"))
       .def_property("step_fraction", field_get(&Settings::step_fraction),
                     field_set(&Settings::step_fraction, "InteriorPointSettings.step_fraction"))
       .def_property("initial_complementarity", field_get(&Settings::initial_complementarity),
@@ -138,6 +167,7 @@ ActiveSetSolver); info.iterations counts Newton steps.)doc");
         return s.solver.settings();
       });
   def_solver_common<InteriorPointSolver>(solver);
+  def_pickle(settings, "InteriorPointSettings", settings_state);
 }
 
 }  // namespace zmpc::python

@@ -224,6 +224,135 @@ void def_samples(py::class_<Solution>& c, const char* name,
       doc);
 }
 
+// ---- pickle states (bindings.hpp) ---------------------------------------------------------
+
+const auto weights_state = field_state(
+    state_field("zmp", &Weights::zmp), state_field("velocity", &Weights::velocity),
+    state_field("acceleration", &Weights::acceleration), state_field("jerk", &Weights::jerk));
+const auto initial_state = field_state(
+    state_field("h", &InitialState::h), state_field("zmp", &InitialState::zmp),
+    state_field("velocity", &InitialState::velocity),
+    state_field("acceleration", &InitialState::acceleration));
+const auto footstep_variable_state = field_state(
+    state_field("weight", &FootstepVariable::weight),
+    state_field("theta", &FootstepVariable::theta),
+    state_field("shift_min", &FootstepVariable::shift_min),
+    state_field("shift_max", &FootstepVariable::shift_max));
+const auto footstep_share_state = field_state(state_field("index", &FootstepShare::index),
+                                              state_field("share", &FootstepShare::share));
+const auto preview_sample_state = field_state(
+    state_field("T", &PreviewSample::T), state_field("h", &PreviewSample::h),
+    state_field("theta", &PreviewSample::theta), state_field("zmp_ref", &PreviewSample::zmp_ref),
+    state_field("zmp_min", &PreviewSample::zmp_min),
+    state_field("zmp_max", &PreviewSample::zmp_max),
+    state_field("footsteps", &PreviewSample::footsteps));
+const auto limits_state = field_state(
+    state_field("max_samples", &ProblemLimits::max_samples),
+    state_field("max_footsteps", &ProblemLimits::max_footsteps),
+    state_field("min_T", &ProblemLimits::min_T), state_field("max_T", &ProblemLimits::max_T),
+    state_field("min_h", &ProblemLimits::min_h), state_field("max_h", &ProblemLimits::max_h),
+    state_field("min_relative_b1", &ProblemLimits::min_relative_b1),
+    state_field("max_abs_coordinate", &ProblemLimits::max_abs_coordinate),
+    state_field("max_weight", &ProblemLimits::max_weight));
+const auto kkt_state = field_state(
+    state_field("stationarity", &KktResiduals::stationarity),
+    state_field("dynamics", &KktResiduals::dynamics),
+    state_field("bound_violation", &KktResiduals::bound_violation),
+    state_field("complementarity", &KktResiduals::complementarity),
+    state_field("stationarity_relative", &KktResiduals::stationarity_relative),
+    state_field("dynamics_relative", &KktResiduals::dynamics_relative),
+    state_field("complementarity_relative", &KktResiduals::complementarity_relative));
+
+/// A problem's state: (format, weights, initial, T, h, theta, zmp_ref, zmp_min, zmp_max,
+/// footsteps, footstep_index, footstep_share), the arrays as the properties give them. Only
+/// a valid problem (check_problem, default limits: what the solvers accept) pickles, and
+/// only a valid one unpickles, through the constructor's checks.
+py::tuple problem_state(const Problem& p) {
+  const ProblemError e = check_problem(p);
+  if (!e.ok)
+    throw py::value_error(std::string("cannot pickle Problem: ") + e.message +
+                          " (only a valid problem pickles; see Problem.check())");
+  py::list footsteps;
+  for (const FootstepVariable& f : p.footsteps) footsteps.append(footstep_variable_state.get(f));
+  return py::make_tuple(
+      kPickleFormat, weights_state.get(p.weights), initial_state.get(p.initial),
+      get_scalar(p, &PreviewSample::T), get_scalar(p, &PreviewSample::h),
+      get_scalar(p, &PreviewSample::theta), get_vector(p, &PreviewSample::zmp_ref),
+      get_vector(p, &PreviewSample::zmp_min), get_vector(p, &PreviewSample::zmp_max), footsteps,
+      get_footstep_index(p), get_footstep_share(p));
+}
+
+Problem problem_from_state(const py::handle& state) {
+  const py::sequence t =
+      state_items(state, "Problem",
+                  {"weights", "initial", "T", "h", "theta", "zmp_ref", "zmp_min", "zmp_max",
+                   "footsteps", "footstep_index", "footstep_share"});
+  const Weights weights = weights_state.set(t[1], "Problem.weights");
+  const InitialState initial = initial_state.set(t[2], "Problem.initial");
+  const py::object list = t[9];
+  if (!py::isinstance<py::list>(list) && !py::isinstance<py::tuple>(list))
+    throw py::type_error("Problem.footsteps = " + value_string(list) +
+                         ": expected a list of FootstepVariable states, got " + type_name(list));
+  if (py::len(list) > static_cast<std::size_t>(kMaxFootstepVariables))
+    throw py::value_error("Problem.footsteps: " + std::to_string(py::len(list)) +
+                          " variables: more than " + std::to_string(kMaxFootstepVariables));
+  std::vector<FootstepVariable> footsteps;
+  std::size_t i = 0;
+  for (const py::handle& f : list)
+    footsteps.push_back(
+        footstep_variable_state.set(f, "Problem.footsteps[" + std::to_string(i++) + "]"));
+  Problem p;
+  try {
+    p = make_problem(t[3], t[4], t[5], t[6], t[7], t[8], weights, initial, footsteps, t[10],
+                     t[11]);
+  } catch (const py::type_error& e) {
+    throw py::type_error(std::string("Problem state: ") + e.what());
+  } catch (const py::value_error& e) {
+    throw py::value_error(std::string("Problem state: ") + e.what());
+  }
+  const ProblemError e = check_problem(p);
+  if (!e.ok) throw py::value_error(std::string("Problem state: ") + e.message);
+  return p;
+}
+
+/// A solution's state: (format, jerk, state, dynamics_multiplier, bound_multiplier,
+/// footstep_shift, footstep_multiplier), the arrays of the properties; N and m come from
+/// jerk and footstep_shift, with Solution(n, footsteps)'s limits.
+py::tuple solution_state(const Solution& s) {
+  return py::make_tuple(kPickleFormat, samples_to_numpy<2>(s.jerk), samples_to_numpy<6>(s.state),
+                        samples_to_numpy<6>(s.dynamics_multiplier),
+                        samples_to_numpy<2>(s.bound_multiplier),
+                        samples_to_numpy<2>(s.footstep_shift),
+                        samples_to_numpy<2>(s.footstep_multiplier));
+}
+
+Solution solution_from_state(const py::handle& state) {
+  const py::sequence t =
+      state_items(state, "Solution",
+                  {"jerk", "state", "dynamics_multiplier", "bound_multiplier", "footstep_shift",
+                   "footstep_multiplier"});
+  Eigen::Matrix<double, 2, Eigen::Dynamic> jerk, shift;
+  numpy_to_samples<2>(t[1], -1, "Solution.jerk", jerk);
+  numpy_to_samples<2>(t[5], -1, "Solution.footstep_shift", shift);
+  if (jerk.cols() > kMaxSamples)
+    throw py::value_error("Solution.jerk: " + std::to_string(jerk.cols()) +
+                          " samples: more than max_samples = " + std::to_string(kMaxSamples));
+  if (shift.cols() > kMaxFootstepVariables)
+    throw py::value_error("Solution.footstep_shift: " + std::to_string(shift.cols()) +
+                          " footstep variables: more than " +
+                          std::to_string(kMaxFootstepVariables));
+  const int n = static_cast<int>(jerk.cols()), m = static_cast<int>(shift.cols());
+  Solution s;
+  s.resize(n, m);
+  s.jerk = jerk;
+  s.footstep_shift = shift;
+  numpy_to_samples<6>(t[2], n, "Solution.state", s.state);
+  numpy_to_samples<6>(t[3], n, "Solution.dynamics_multiplier", s.dynamics_multiplier);
+  numpy_to_samples<2>(t[4], n, "Solution.bound_multiplier", s.bound_multiplier);
+  numpy_to_samples<2>(t[6], m, "Solution.footstep_multiplier", s.footstep_multiplier);
+  return s;
+}
+
 /// Columns (rows of the state) r and r + 3 of the state as an (N, 2) array.
 py::array_t<double> state_pair(const Solution& s, int r) {
   py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}});
@@ -236,6 +365,11 @@ py::array_t<double> state_pair(const Solution& s, int r) {
 }
 
 }  // namespace
+
+py::tuple kkt_residuals_state(const KktResiduals& r) { return kkt_state.get(r); }
+KktResiduals kkt_residuals_from_state(const py::handle& state, const std::string& label) {
+  return kkt_state.set(state, label);
+}
 
 void bind_model(py::module_& m) {
   m.attr("GRAVITY") = kGravity;
@@ -650,6 +784,20 @@ com(problem) gives the (N, 2) CoM c = z + h cddot. Arrays are copies; assigning 
       },
       py::arg("problem"), py::arg("solution"),
       "The objective f of eq. (2.1), constant term included.");
+
+  // pickle: plain-data states (bindings.hpp), restored with the setters' and checks' messages.
+  def_pickle(bound_class<Weights>(m, "Weights"), "Weights", weights_state);
+  def_pickle(bound_class<InitialState>(m, "InitialState"), "InitialState", initial_state);
+  def_pickle(bound_class<FootstepVariable>(m, "FootstepVariable"), "FootstepVariable",
+             footstep_variable_state);
+  def_pickle(bound_class<FootstepShare>(m, "FootstepShare"), "FootstepShare",
+             footstep_share_state);
+  def_pickle(bound_class<PreviewSample>(m, "PreviewSample"), "PreviewSample",
+             preview_sample_state);
+  def_pickle(bound_class<ProblemLimits>(m, "ProblemLimits"), "ProblemLimits", limits_state);
+  def_pickle(bound_class<KktResiduals>(m, "KktResiduals"), "KktResiduals", kkt_state);
+  def_pickle(bound_class<Problem>(m, "Problem"), &problem_state, &problem_from_state);
+  def_pickle(bound_class<Solution>(m, "Solution"), &solution_state, &solution_from_state);
 }
 
 }  // namespace zmpc::python

@@ -53,6 +53,76 @@ void set_footstep_states(ActiveSet& s, const py::object& v) {
   s.footstep_state = parsed.state;
 }
 
+// ---- pickle states (bindings.hpp) ---------------------------------------------------------
+
+/// (format, states, footstep_states): the two int8 arrays, restored through their setters.
+py::tuple active_set_state(const ActiveSet& s) {
+  return py::make_tuple(kPickleFormat, active_set_array(s), footstep_state_array(s));
+}
+
+ActiveSet active_set_from_state(const py::handle& state) {
+  const py::sequence t = state_items(state, "ActiveSet", {"states", "footstep_states"});
+  ActiveSet s = to_active_set(t[1], "ActiveSet.states");
+  s.footstep_state = to_active_set(t[2], "ActiveSet.footstep_states").state;
+  return s;
+}
+
+/// (format, status, iterations, added, removed, active_set_size, objective, solve_time_us,
+/// kkt, message); status by name, kkt the KktResiduals state.
+py::tuple info_state(const Info& i) {
+  const SolveInfo& s = i.info;
+  return py::make_tuple(kPickleFormat, to_state(s.status), s.iterations, s.added, s.removed,
+                        s.active_set_size, s.objective, s.solve_time_us,
+                        kkt_residuals_state(s.kkt), i.message);
+}
+
+Info info_from_state(const py::handle& state) {
+  const py::sequence t =
+      state_items(state, "SolveInfo",
+                  {"status", "iterations", "added", "removed", "active_set_size", "objective",
+                   "solve_time_us", "kkt", "message"});
+  Info i;
+  SolveInfo& s = i.info;
+  s.status = from_state<SolveStatus>(t[1], "SolveInfo.status");
+  s.iterations = from_state<int>(t[2], "SolveInfo.iterations");
+  s.added = from_state<int>(t[3], "SolveInfo.added");
+  s.removed = from_state<int>(t[4], "SolveInfo.removed");
+  s.active_set_size = from_state<int>(t[5], "SolveInfo.active_set_size");
+  s.objective = from_state<double>(t[6], "SolveInfo.objective");
+  s.solve_time_us = from_state<double>(t[7], "SolveInfo.solve_time_us");
+  s.kkt = kkt_residuals_from_state(t[8], "SolveInfo.kkt");
+  if (!py::isinstance<py::str>(t[9]))
+    throw py::type_error("SolveInfo.message = " + value_string(t[9]) + ": expected a str, got " +
+                         type_name(t[9]));
+  i.message = t[9].cast<std::string>();
+  return i;
+}
+
+using AsSettings = ActiveSetSettings;
+const auto as_settings_state = field_state(
+    state_field("mode", &AsSettings::mode),
+    state_field("max_iterations", &AsSettings::max_iterations),
+    state_field("multiplier_tolerance", &AsSettings::multiplier_tolerance),
+    state_field("step_tolerance", &AsSettings::step_tolerance),
+    state_field("refinement_steps", &AsSettings::refinement_steps),
+    state_field("refinement_tolerance", &AsSettings::refinement_tolerance),
+    state_field("accuracy_tolerance", &AsSettings::accuracy_tolerance),
+    state_field("guess_violation_peaks", &AsSettings::guess_violation_peaks),
+    state_field("check_kkt", &AsSettings::check_kkt),
+    state_field("kkt_tolerance", &AsSettings::kkt_tolerance),
+    state_field("regularization", &AsSettings::regularization));
+const auto dense_settings_state = field_state(
+    state_field("max_iterations", &DenseSettings::max_iterations),
+    state_field("feasibility_tolerance", &DenseSettings::feasibility_tolerance),
+    state_field("dependence_tolerance", &DenseSettings::dependence_tolerance),
+    state_field("refinement_steps", &DenseSettings::refinement_steps),
+    state_field("check_kkt", &DenseSettings::check_kkt),
+    state_field("kkt_tolerance", &DenseSettings::kkt_tolerance));
+const auto dense_info_state =
+    field_state(state_field("form_time_us", &DenseInfo::form_time_us),
+                state_field("qp_time_us", &DenseInfo::qp_time_us),
+                state_field("recover_time_us", &DenseInfo::recover_time_us));
+
 template <class Settings>
 Settings settings_from_kwargs(const py::kwargs& kw) {
   py::object s = py::cast(Settings{});
@@ -425,6 +495,14 @@ constraint_lower() and constraint_upper() (n,), all copies.)doc");
         return Eigen::VectorXd(s.solver.constraint_upper());
       });
   def_solver_common<DenseSolver>(dense);
+
+  // pickle: plain-data states (bindings.hpp); the solvers themselves own workspaces and are
+  // not picklable.
+  def_pickle(bound_class<ActiveSet>(m, "ActiveSet"), &active_set_state, &active_set_from_state);
+  def_pickle(bound_class<Info>(m, "SolveInfo"), &info_state, &info_from_state);
+  def_pickle(as_settings, "ActiveSetSettings", as_settings_state);
+  def_pickle(dense_settings, "DenseSettings", dense_settings_state);
+  def_pickle(bound_class<DenseInfo>(m, "DenseInfo"), "DenseInfo", dense_info_state);
 }
 
 }  // namespace zmpc::python

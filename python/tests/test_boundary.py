@@ -439,3 +439,50 @@ def test_value_types_copy_and_deepcopy():
         for c in (copy.copy(v), copy.deepcopy(v)):
             assert type(c) is type(v) and c is not v
             assert repr(c) == repr(v)
+
+
+# ---- pybind11's own argument errors ---------------------------------------------------------
+
+def extension_callables():
+    """(label, callable) for every public function and class of the extension, and every
+    public method of an instance built without arguments, as `zmpc` exports them."""
+    out = []
+    for name in dir(zmpc._zmpc):
+        value = getattr(zmpc, name, None)
+        if name.startswith("_") or value is None or not callable(value):
+            continue
+        out.append((name, value))
+        if isinstance(value, type) and not hasattr(value, "__members__"):
+            try:
+                instance = value()
+            except TypeError:
+                continue
+            for attr in dir(value):
+                member = getattr(instance, attr)
+                if not attr.startswith("_") and callable(member) and attr != "solve":
+                    out.append((name + "." + attr, member))
+    return out
+
+
+def test_arguments_no_overload_takes_give_one_line_type_errors():
+    """pybind11 lists the signatures and the arguments on several lines; zmpc's wrappers put
+    them on one line, naming the call (the solvers' solve() converts its own arguments)."""
+    checked = 0
+    for label, call in extension_callables():
+        for args in [(object(),), (object(), object()), (None, None, None)]:
+            try:
+                call(*args)
+            except TypeError as e:
+                message = str(e)
+                assert "\n" not in message, (label, message)
+                if "no overload takes these arguments" in message:
+                    checked += 1
+                    assert "invoked with" in message, (label, message)
+            except Exception:  # other errors are the subject of the tests above
+                pass
+    assert checked >= 40, checked
+    one_line_error(TypeError, lambda: zmpc.compute_kkt_residuals(None, None),
+                   "compute_kkt_residuals(): no overload takes these arguments (supported: "
+                   "(problem: Problem, solution: Solution, weights: Optional[Weights] = None) "
+                   "-> KktResiduals); invoked with: None, None")
+    one_line_error(TypeError, lambda: zmpc.Weights(1.0), "Weights(): no overload", "1.0")

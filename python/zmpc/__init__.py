@@ -62,6 +62,73 @@ if HAVE_INTERIOR_POINT:
 
 __version__ = getattr(_zmpc, "__version__", "unknown")
 
+
+# ---- one-line TypeErrors ------------------------------------------------------------------
+# pybind11 reports arguments that no overload of a function takes in a TypeError of several
+# lines (the signatures, then the arguments). The functions, constructors and methods of the
+# extension raise it on one line instead, with the same content. `solve` converts its own
+# arguments (one-line messages naming them) and is left unwrapped: it is the call a loop
+# makes.
+
+def _one_line_type_error(error, name=None):
+    """pybind11's "incompatible arguments" TypeError on one line (`name` instead of the
+    function's, e.g. "Weights()" for "__init__()"); None for other errors."""
+    text = str(error)
+    if "incompatible function arguments" not in text and \
+            "incompatible constructor arguments" not in text:
+        return None
+    lines = [line.strip() for line in text.splitlines() if line.strip()]
+    name = name or lines[0].split(": ", 1)[0]
+    signatures = [line.split(". ", 1)[1] for line in lines[1:]
+                  if line.split(". ", 1)[0].isdigit()]
+    invoked = next((line for line in lines if line.startswith("Invoked with")), "")
+    message = "%s: no overload takes these arguments (supported: %s)%s" % (
+        name, " | ".join(signatures), "; invoked with" + invoked[len("Invoked with"):]
+        if invoked else "")
+    return message.replace("zmpc._zmpc.", "")
+
+
+def _one_line_errors(function, name=None):
+    import functools
+
+    @functools.wraps(function)
+    def call(*args, **kwargs):
+        try:
+            return function(*args, **kwargs)
+        except TypeError as e:
+            short = _one_line_type_error(e, name)
+            if short is None:
+                raise
+            raise TypeError(short) from None
+    return call
+
+
+def _wrap_class(cls):
+    for attr, member in list(vars(cls).items()):
+        if isinstance(member, type) and member.__module__.startswith("zmpc"):
+            _wrap_class(member)  # nested: ActiveSetSettings.Mode
+        elif attr != "__init__" and (attr.startswith("_") or attr == "solve"):
+            continue
+        elif isinstance(member, staticmethod):
+            setattr(cls, attr, staticmethod(_one_line_errors(member.__func__)))
+        elif type(member).__name__ == "instancemethod":
+            label = cls.__name__ + "()" if attr == "__init__" else None
+            setattr(cls, attr, _one_line_errors(member.__func__, label))
+
+
+def _wrap_extension():
+    module = globals()
+    for name, value in vars(_zmpc).items():
+        if name.startswith("_") or not callable(value):
+            continue
+        if isinstance(value, type):
+            _wrap_class(value)
+        elif module.get(name) is value:
+            module[name] = _one_line_errors(value)
+
+
+_wrap_extension()
+
 from . import bench, walking  # noqa: E402,F401
 
 

@@ -103,10 +103,13 @@ def _one_line_errors(function, name=None):
     return call
 
 
-def _wrap_class(cls):
+def _wrap_class(cls, seen):
+    if cls in seen:  # a class reachable twice is wrapped once
+        return
+    seen.add(cls)
     for attr, member in list(vars(cls).items()):
         if isinstance(member, type) and member.__module__.startswith("zmpc"):
-            _wrap_class(member)  # nested: ActiveSetSettings.Mode
+            _wrap_class(member, seen)  # nested: ActiveSetSettings.Mode
         elif attr != "__init__" and (attr.startswith("_") or attr == "solve"):
             continue
         elif isinstance(member, staticmethod):
@@ -117,12 +120,12 @@ def _wrap_class(cls):
 
 
 def _wrap_extension():
-    module = globals()
+    module, seen = globals(), set()
     for name, value in vars(_zmpc).items():
         if name.startswith("_") or not callable(value):
             continue
         if isinstance(value, type):
-            _wrap_class(value)
+            _wrap_class(value, seen)
         elif module.get(name) is value:
             module[name] = _one_line_errors(value)
 

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <map>
+#include <utility>
 
 #include "zmpc/bench/sequence.hpp"
 #include "zmpc/bench/solvers.hpp"
@@ -13,19 +14,21 @@
 namespace zmpc::bench {
 namespace {
 
-const WalkSequence& walk(int n) {
-  static std::map<int, WalkSequence> cache;
-  auto it = cache.find(n);
+/// The 3-step walk at N samples, straight or turning (turning_walk: rotated rectangles, the
+/// coupled 6x6 rows of the Schur complement wherever a bound is active).
+const WalkSequence& walk(int n, bool turning = false) {
+  static std::map<std::pair<int, bool>, WalkSequence> cache;
+  auto it = cache.find({n, turning});
   if (it == cache.end()) {
-    WalkSetup s = paper_walk(3);
+    WalkSetup s = turning ? turning_walk(3) : paper_walk(3);
     s.samples = n;
-    it = cache.emplace(n, make_walk_sequence(s)).first;
+    it = cache.emplace(std::pair{n, turning}, make_walk_sequence(s)).first;
   }
   return it->second;
 }
 
-void run(benchmark::State& state, const char* name) {
-  const WalkSequence& seq = walk(static_cast<int>(state.range(0)));
+void run(benchmark::State& state, const char* name, bool turning = false) {
+  const WalkSequence& seq = walk(static_cast<int>(state.range(0)), turning);
   std::unique_ptr<BenchSolver> solver = find_solver(name).make(seq.setup.samples);
   std::size_t i = 0;
   double iterations = 0.0, qps = 0.0;
@@ -51,6 +54,8 @@ void run(benchmark::State& state, const char* name) {
 
 void BM_AsCold(benchmark::State& s) { run(s, "as-cold"); }
 void BM_AsHot(benchmark::State& s) { run(s, "as-hot"); }
+void BM_AsColdTurning(benchmark::State& s) { run(s, "as-cold", true); }
+void BM_AsHotTurning(benchmark::State& s) { run(s, "as-hot", true); }
 void BM_AsPaper(benchmark::State& s) { run(s, "as-paper"); }
 void BM_Ip(benchmark::State& s) { run(s, "ip"); }
 void BM_Dense(benchmark::State& s) { run(s, "dense"); }
@@ -69,6 +74,8 @@ void BM_DenseForm(benchmark::State& state) {
 #define ZMPC_SIZES ->Arg(10)->Arg(25)->Arg(75)->Arg(150)->Arg(300)->Arg(750)
 BENCHMARK(BM_AsCold) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AsHot) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AsColdTurning)->Arg(75)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AsHotTurning)->Arg(75)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AsPaper) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Ip) ZMPC_SIZES->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dense)

@@ -2,7 +2,8 @@
 // `smpc::solver_as`) on the same QPs: the paper's walk of zmpc/bench/sequence.hpp, as
 // BM_AsCold / BM_AsHot and `zmpc bench` solve it. Built only when ZMPC_SMPC_SOLVER_DIR names
 // a smpc_solver source tree (docs/bench.md, Sec. 7.1). Usage:
-//   zmpc_compare_smpc [STEPS=3] [N=75] [PASSES=7]
+//   zmpc_compare_smpc [STEPS=3] [N=75] [PASSES=7] [TURN=0]
+// TURN [rad per step]: 0 the straight walk, e.g. 0.16 bench::turning_walk's.
 // First the optima are compared (CoM at every sample of every QP), then the three solvers
 // are timed in turn, one pass over the walk each, PASSES times: per pass the median time per
 // QP of each, and the ratios; at the end the median and range of the passes' figures.
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <vector>
 
 #include "smpc_solver.h"
@@ -68,13 +70,22 @@ int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 3;
   const int n = argc > 2 ? std::atoi(argv[2]) : 75;
   const int passes = argc > 3 ? std::atoi(argv[3]) : 7;
+  const double turn = argc > 4 ? std::atof(argv[4]) : 0.0;
   if (steps < 1 || n < 2 || passes < 1) {
-    std::fprintf(stderr, "usage: zmpc_compare_smpc [STEPS >= 1] [N >= 2] [PASSES >= 1]\n");
+    std::fprintf(stderr,
+                 "usage: zmpc_compare_smpc [STEPS >= 1] [N >= 2] [PASSES >= 1] [TURN rad]\n");
     return 2;
   }
   zmpc::bench::WalkSetup setup = zmpc::bench::paper_walk(steps);
   setup.samples = n;
-  const zmpc::bench::WalkSequence seq = zmpc::bench::make_walk_sequence(setup);
+  setup.turn = turn;
+  zmpc::bench::WalkSequence seq;
+  try {
+    seq = zmpc::bench::make_walk_sequence(setup);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "zmpc_compare_smpc: %s\n", e.what());
+    return 2;
+  }
   const zmpc::Weights& w = seq.qps.front().problem.weights;
   std::vector<SmpcQp> qps;
   for (const zmpc::bench::QpCase& c : seq.qps) qps.push_back(to_smpc(c.problem));
@@ -119,10 +130,11 @@ int main(int argc, char** argv) {
     }
   }
   const double count = static_cast<double>(qps.size());
-  std::printf("paper walk, %d steps, N = %d, %zu QPs: max |CoM zmpc - CoM smpc_solver| = %.2g m\n"
+  std::printf("paper walk, %d steps turning %g rad each, N = %d, %zu QPs: "
+              "max |CoM zmpc - CoM smpc_solver| = %.2g m\n"
               "  per QP: smpc_solver adds %.2f and removes %.2f constraints; zmpc as-cold %.2f, "
               "as-hot %.2f iterations\n",
-              steps, n, qps.size(), com_difference, added / count, removed / count,
+              steps, turn, n, qps.size(), com_difference, added / count, removed / count,
               iterations_cold / count, iterations_hot / count);
 
   // zmpc's solve() takes the problem data (it loads, checks and starts from them); smpc's

@@ -72,6 +72,8 @@ void WalkSetup::validate() const {
   if (control_period <= 0 || control_period > walking::kTicksPerSecond)
     bad("control_period", std::to_string(control_period) + " us", "must be in (0, 1 s]");
   if (steps < 1 || steps > 1000) bad("steps", std::to_string(steps), "must be in [1, 1000]");
+  if (!(std::fabs(turn) < 1.5707963267948966))  // consecutive feet turned by pi/2 or more
+    bad("turn", std::to_string(turn) + " rad", "must be finite, below pi/2 in magnitude");
   // The shortest sample must last at least one microsecond.
   const double shortest = static_cast<double>(preview) / samples * (grid == Grid::uniform ? 1.0 : 0.5);
   if (shortest < 1.0)
@@ -81,6 +83,13 @@ void WalkSetup::validate() const {
 WalkSetup paper_walk(int steps) {
   WalkSetup s;
   s.steps = steps;
+  return s;
+}
+
+WalkSetup turning_walk(int steps) {
+  WalkSetup s = paper_walk(steps);
+  s.scenario = "turning";
+  s.turn = 0.16;
   return s;
 }
 
@@ -114,6 +123,7 @@ WalkSequence make_walk_sequence(const WalkSetup& setup) {
   generator.steps = setup.steps;
   generator.step_length = 0.2;
   generator.step_width = 0.2;
+  generator.turn = setup.turn;
   walking::Timing timing;
   timing.single_support = 700000;
   timing.double_support = 100000;

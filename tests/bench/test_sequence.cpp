@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "zmpc/bench/sequence.hpp"
+#include "zmpc/model/kkt.hpp"
 #include "zmpc/solvers/active_set.hpp"
 
 namespace zmpc::bench {
@@ -118,6 +119,34 @@ TEST(BenchSequence, ReportsADivergingLoop) {
   }
 }
 
+// The turning walk: the footsteps of walking::generate_footsteps with turn = 0.16 rad, the
+// preview's angles those of the plan's supports (in [0, the last footstep's angle], every
+// one of them reached), the straight walk's all 0; every QP solved to the KKT tolerance.
+TEST(BenchSequence, TurningWalkRotatesTheSupports) {
+  walking::FootstepGenerator g;
+  g.steps = 3, g.step_length = 0.2, g.step_width = 0.2, g.turn = 0.16;
+  double last = 0.0;
+  for (const walking::Footstep& f : walking::generate_footsteps(g))
+    last = std::max(last, f.theta);
+  ASSERT_GT(last, 0.3);
+  const WalkSequence turning = make_walk_sequence(turning_walk(3));
+  const WalkSequence straight = make_walk_sequence(paper_walk(3));
+  EXPECT_EQ(turning.setup.scenario, "turning");
+  ASSERT_EQ(turning.qps.size(), straight.qps.size());
+  double lo = INFINITY, hi = -INFINITY;
+  ActiveSetSolver solver(75);
+  for (const QpCase& qp : turning.qps) {
+    for (const PreviewSample& s : qp.problem.preview)
+      lo = std::min(lo, s.theta), hi = std::max(hi, s.theta);
+    ASSERT_EQ(solver.solve(qp.problem), SolveStatus::solved);
+    EXPECT_LE(compute_kkt_residuals(qp.problem, solver.solution()).max_relative(), 1e-9);
+  }
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_NEAR(hi, last, 1e-12);
+  for (const QpCase& qp : straight.qps)
+    for (const PreviewSample& s : qp.problem.preview) ASSERT_EQ(s.theta, 0.0);
+}
+
 TEST(BenchSequence, RejectsBadSetups) {
   WalkSetup s = paper_walk(1);
   s.samples = 0;
@@ -130,6 +159,11 @@ TEST(BenchSequence, RejectsBadSetups) {
   EXPECT_THROW(make_walk_sequence(s), std::invalid_argument);
   s = paper_walk(0);
   EXPECT_THROW(make_walk_sequence(s), std::invalid_argument);
+  for (double turn : {1.6, -1.6, static_cast<double>(NAN)}) {
+    s = turning_walk(1);
+    s.turn = turn;
+    EXPECT_THROW(make_walk_sequence(s), std::invalid_argument) << turn;
+  }
 }
 
 }  // namespace

@@ -44,6 +44,9 @@ struct WalkSetup {
   /// Steps of the straight walk (examples/straight.yaml: 10 steps of 0.2 m, feet 0.2 m apart,
   /// 0.7 s single and 0.1 s double supports, 1 s initial double support).
   int steps = 10;
+  /// [rad] per step, positive to the left (walking::FootstepGenerator::turn); 0: the paper's
+  /// straight walk. Rotated rectangles couple x and y wherever a bound is active.
+  double turn = 0.0;
   Weights weights;  ///< the examples' (2000, 150, 0.02, 1)
 
   /// Throws std::invalid_argument naming the field and its value.
@@ -52,6 +55,8 @@ struct WalkSetup {
 
 /// The paper's walk: N = 75, T = 20 ms, uniform, constant height.
 WalkSetup paper_walk(int steps = 10);
+/// The paper's walk turning 0.16 rad per step (as examples/turning.yaml), "turning".
+WalkSetup turning_walk(int steps = 10);
 /// The four discretisation / height variants of the paper's walk (Sec. IV), uniform first:
 /// "uniform", "nonuniform_T", "varying_h", "nonuniform_T+varying_h".
 std::vector<WalkSetup> discretisation_scenarios(int steps = 10);

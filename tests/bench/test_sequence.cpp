@@ -119,9 +119,9 @@ TEST(BenchSequence, ReportsADivergingLoop) {
   }
 }
 
-// The turning walk: the footsteps of walking::generate_footsteps with turn = 0.16 rad, the
-// preview's angles those of the plan's supports (in [0, the last footstep's angle], every
-// one of them reached), the straight walk's all 0; every QP solved to the KKT tolerance.
+// The turning walk: the footsteps of walking::generate_footsteps with turn = 0.16 rad, so
+// the preview's angles run from 0 to the last footstep's; the straight walk's are all 0.
+// Every QP is solved to the KKT tolerance.
 TEST(BenchSequence, TurningWalkRotatesTheSupports) {
   walking::FootstepGenerator g;
   g.steps = 3, g.step_length = 0.2, g.step_width = 0.2, g.turn = 0.16;

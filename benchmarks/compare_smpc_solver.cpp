@@ -7,7 +7,7 @@
 // First the optima are compared (CoM at every sample of every QP), then the three solvers
 // are timed in turn, one pass over the walk each, PASSES times: per pass the median time per
 // QP of each, and the ratios; at the end the median and range of the passes' figures.
-#include <algorithm>
+#include <algorithm>  // std::max
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,21 +18,18 @@
 #include "smpc_solver.h"
 #include "zmpc/bench/sequence.hpp"
 #include "zmpc/bench/solvers.hpp"
+#include "zmpc/bench/statistics.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+double median(const std::vector<double>& v) { return zmpc::bench::quantile(v, 0.5); }
 
 /// "median [min-max]" of v.
 void print_spread(const char* name, const std::vector<double>& v, const char* unit) {
-  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-  std::printf("  %-10s %7.2f%s [%.2f-%.2f]\n", name, median(v), unit, *lo, *hi);
+  const zmpc::bench::Statistics s = zmpc::bench::summarize(v);
+  std::printf("  %-10s %7.2f%s [%.2f-%.2f]\n", name, s.median, unit, s.min, s.max);
 }
 
 /// One QP in smpc_solver's arguments (set_parameters, form_init_fp).

@@ -1,6 +1,7 @@
 # Private helpers for the tests: random problems, dense references, running the CLI and
-# reading its CSV outputs.
-add_library(zmpc_test_support STATIC random_problem.cpp dense_reference.cpp cli_run.cpp csv.cpp)
+# reading its CSV outputs, a base scenario to edit.
+add_library(zmpc_test_support STATIC random_problem.cpp dense_reference.cpp cli_run.cpp csv.cpp
+            scenario_text.cpp)
 target_include_directories(zmpc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zmpc_test_support PUBLIC zmpc::zmpc GTest::gtest PRIVATE zmpc_warnings)
 # The counting global operator new (counting_new.hpp): an object library, linked only into

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "cli_run.hpp"
+#include "scenario_text.hpp"
 #include "zmpc/walking/scenario.hpp"
 
 namespace zmpc::walking {
@@ -24,46 +25,15 @@ namespace {
 namespace fs = std::filesystem;
 using test::valid_utf8;
 
-const char* const kBase = R"(name: base
-robot:
-  com_height: 0.8
-  mass: 40
-  foot: {length: 0.2, width: 0.1}
-footsteps:
-  steps: 4
-  step_length: 0.2
-  step_width: 0.2
-timing:
-  single_support: 0.7
-  double_support: 0.1
-  initial_double_support: 1.0
-  final_double_support: 2.0
-control_period: 0.02
-preview:
-  samples: 75
-  period: 0.02
-)";
-
-std::string replaced(const std::string& from, const std::string& to) {
-  std::string s = kBase;
-  const auto at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return s.replace(at, from.size(), to);
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    parse_scenario(text, "walk.yaml");
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
+using test::kBase;
+using test::replaced;
 
 TEST(ScenarioInput, ASecondDocumentIsRejectedNamingItsLine) {
+  // The base's 19 lines, then the marker on line 20.
   const std::string text = std::string(kBase) + "---\nrobot: {com_height: .nan}\nbogus: [x\n";
   const std::string e = error_of(text);
-  EXPECT_EQ(e.rfind("walk.yaml:19: ", 0), 0u) << e;
+  EXPECT_EQ(e.rfind("walk.yaml:20: ", 0), 0u) << e;
   EXPECT_NE(e.find("second YAML document"), std::string::npos) << e;
   // An empty second document too; one document with explicit markers is fine.
   EXPECT_NE(error_of(std::string(kBase) + "---\n").find("second YAML document"),

@@ -48,6 +48,10 @@ void BlockTridiagonalSchur::reserve(int max_blocks) {
     banks_[bank].resize(n);
     inputs_[bank].resize(n);
     factored_rows_[bank] = 0;
+    bottoms_[bank].resize(n);
+    bottom_inputs_[bank].resize(n);
+    bottom_from_[bank] = bottom_n_[bank] = 0;
+    junction_[bank] = -1;
   }
   coupled_rows_.resize(n);
   coupled_.assign(n, 0);
@@ -100,8 +104,10 @@ using Pair = Eigen::Array2d;
 // Many small Eigen expressions: without this GCC leaves some of them as calls.
 #if defined(__GNUC__)
 #define ZMPC_FLATTEN __attribute__((flatten))
+#define ZMPC_INLINE inline __attribute__((always_inline))
 #else
 #define ZMPC_FLATTEN
+#define ZMPC_INLINE inline
 #endif
 // The 6x6 loops of the coupled rows, unrolled (their bounds are constants or loop indices).
 #if defined(__clang__)
@@ -122,6 +128,12 @@ bool positive_finite(const Pair& x) {
 // A minor computed as a difference of products is trusted when it keeps at least 8 digits:
 // minor > kMinorDigits * (the sum of the magnitudes of its products).
 constexpr double kMinorDigits = 1e-8;
+// A backward row is taken only when its pivot's minors lose less than 0.6 digits to
+// cancellation (minor >= kBackwardConditioning * its terms): walking stages lose under 0.1
+// (0.80-0.91), while random ill-conditioned stages (T to 0.1 s, h to 0.02 s^2) lose 2 to 4
+// and make the backward solve 50-10^4 times less accurate than the forward one; the factor
+// is then the forward one (junction N - 1).
+constexpr double kBackwardConditioning = 0.25;
 
 // M^-1 = L^-T L^-1 of the symmetric 3x3 M of each lane (upper triangle m..), through its
 // Cholesky factor L; false when a pivot is not positive and finite (M not numerically PD).
@@ -149,42 +161,56 @@ bool cholesky_inverse(const Pair& m00, const Pair& m01, const Pair& m02, const P
 
 }  // namespace
 
-// A decoupled block row, both axes at once (eq. 5.5-5.6 in the form S = K M K^T):
-// M_i = S_ii - Q_i with Q_i = K_{i,i-1} M_{i-1} K_{i,i-1}^T (from row i-1), M_i^-1 by its
-// adjugate, K_{i+1,i} = S_{i+1,i} M_i^-1 with S_{i+1,i} = -A_{i+1} W_{i+1}, and Q_{i+1}.
+// S_ii - Q (eq. 5.5: S_ii = W_{i+1} + du B B^T + A_i W_i A_i^T), upper triangle, of a
+// decoupled row, both axes at once; prev: W_i (stage i - 1's rotated weights), null for
+// i = 0; q: the upper triangle of Q_i or R_i, or null.
+struct DecoupledPivot {
+  Pair m00, m01, m02, m11, m12, m22;
+  ZMPC_INLINE DecoupledPivot(const SampleDynamics& d, const Pair& p, const Pair& v,
+                             const Pair& a, const Pair& du, const Pair* prev, const Pair* q) {
+    const double T = d.T, a13 = d.a13, b1 = d.b1, b2 = d.b2;
+    m00 = p + du * (b1 * b1), m01 = du * (b1 * b2), m02 = du * (b1 * T);
+    m11 = v + du * (b2 * b2), m12 = du * (b2 * T), m22 = a + du * (T * T);
+    if (prev) {
+      static const Pair kZero[6] = {Pair::Zero(), Pair::Zero(), Pair::Zero(),
+                                    Pair::Zero(), Pair::Zero(), Pair::Zero()};
+      const Pair* z = q ? q : kZero;  // x - 0 is x: the same bits as without the term
+      const Pair &pp = prev[0], &pv = prev[1], &pa = prev[2];
+      m00 += pp + (T * T) * pv + (a13 * a13) * pa - z[0];
+      m01 += T * pv + (a13 * T) * pa - z[1], m02 += a13 * pa - z[2];
+      m11 += pv + (T * T) * pa - z[3], m12 += T * pa - z[4], m22 += pa - z[5];
+    } else if (q) {
+      subtract(q);
+    }
+  }
+  // Less a symmetric block given by its upper triangle (Q_i or R_i).
+  void subtract(const Pair* q) {
+    m00 -= q[0], m01 -= q[1], m02 -= q[2], m11 -= q[3], m12 -= q[4], m22 -= q[5];
+  }
+  // The adjugate j (upper triangle) and r with M^-1 = j r; false if M is not numerically
+  // positive definite.
+  // conditioning (if given): min(det / its terms, j22 / its terms) per lane, the share of
+  // the minors' digits that survive their cancellation (1: none lost).
+  bool invert(Pair* j, Pair& r, Pair* conditioning = nullptr) const;
+};
+
+// The adjugate, and Sylvester's criterion: M > 0 iff its leading minors are.
 // The pivots are near-diagonal after scaling (the x-ZMP, velocity and acceleration entries
 // differ by orders of magnitude, not their correlation), so the adjugate loses nothing to
 // LDL^T and puts one division, not three, on the recursion's critical path.
-ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
-  const SchurStage& s = stage(i);
-  const SampleDynamics& d = s.dynamics;
-  const RotatedWeights w = rotated(s);
-  const Pair p(w.zx, w.zy), v(w.vx, w.vy), a(w.ax, w.ay), du(s.d_jerk(0), s.d_jerk(1));
-  const double T = d.T, a13 = d.a13, b1 = d.b1, b2 = d.b2;
-  // S_ii = W_{i+1} + du B B^T + A_i W_i A_i^T (eq. 5.5), upper triangle.
-  Pair m00 = p + du * (b1 * b1), m01 = du * (b1 * b2), m02 = du * (b1 * T);
-  Pair m11 = v + du * (b2 * b2), m12 = du * (b2 * T), m22 = a + du * (T * T);
-  if (i > 0) {
-    const DecoupledRow& prev = rows()[i - 1];
-    const Pair &pp = prev.w[0], &pv = prev.w[1], &pa = prev.w[2];
-    const Pair* q = prev.q_next;
-    m00 += pp + (T * T) * pv + (a13 * a13) * pa - q[0];
-    m01 += T * pv + (a13 * T) * pa - q[1], m02 += a13 * pa - q[2];
-    m11 += pv + (T * T) * pa - q[3], m12 += T * pa - q[4], m22 += pa - q[5];
-  }
-  // The adjugate, and Sylvester's criterion: M_i > 0 iff its leading minors are.
+ZMPC_INLINE bool DecoupledPivot::invert(Pair* j, Pair& r, Pair* conditioning) const {
   Pair j00 = m11 * m22 - m12 * m12, j01 = m02 * m12 - m01 * m22;
   Pair j02 = m01 * m12 - m02 * m11, j11 = m00 * m22 - m02 * m02;
   Pair j12 = m01 * m02 - m00 * m12, j22 = m00 * m11 - m01 * m01;
   const Pair det = m00 * j00 + m01 * j01 + m02 * j02;
-  // The minors cancel when M_i is ill-conditioned (weights 1e12 apart, a fixed or nearly
-  // active ZMP): when det or j22 keeps fewer than 8 digits, the adjugate's M_i^-1 is too
+  // The minors cancel when M is ill-conditioned (weights 1e12 apart, a fixed or nearly
+  // active ZMP): when det or j22 keeps fewer than 8 digits, the adjugate's M^-1 is too
   // inaccurate for the refinement to converge (eq. 5.9), or its signs wrong, and the pivot
   // is inverted through its Cholesky factor instead (backward stable). Well-conditioned
   // pivots (every walking problem measured) keep the one-division path.
   const Pair det_terms = (m00 * j00).abs() + (m01 * j01).abs() + (m02 * j02).abs();
   const Pair j22_terms = (m00 * m11).abs() + m01 * m01;
-  Pair r;
+  if (conditioning) *conditioning = (det / det_terms).min(j22 / j22_terms);
   if (positive_finite(m00) && positive_finite(det - kMinorDigits * det_terms) &&
       positive_finite(j22 - kMinorDigits * j22_terms)) {
     r = det.inverse();
@@ -193,25 +219,41 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
       return false;
     r = Pair::Ones();
   }
-  DecoupledRow& row = rows()[i];
+  j[0] = j00, j[1] = j01, j[2] = j02, j[3] = j11, j[4] = j12, j[5] = j22;
+  return true;
+}
+
+// A decoupled forward row, both axes at once (eq. 5.5-5.6 in the form S = K M K^T):
+// M_i = S_ii - Q_i with Q_i = K_{i,i-1} M_{i-1} K_{i,i-1}^T (from row i-1), M_i^-1 by its
+// adjugate, K_{i+1,i} = S_{i+1,i} M_i^-1 with S_{i+1,i} = -A_{i+1} W_{i+1}, and Q_{i+1}.
+// At the junction also less R_i (eq. 5.18), and no K_{i+1,i}.
+ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i, DecoupledRow& row,
+                                                          const Pair* r_next, bool with_next) {
+  const SchurStage& s = stage(i);
+  const RotatedWeights w = rotated(s);
+  const Pair p(w.zx, w.zy), v(w.vx, w.vy), a(w.ax, w.ay), du(s.d_jerk(0), s.d_jerk(1));
+  DecoupledPivot m(s.dynamics, p, v, a, du, i > 0 ? rows()[i - 1].w : nullptr,
+                   i > 0 ? rows()[i - 1].q_next : nullptr);
+  if (r_next) m.subtract(r_next);
+  Pair j[6], r;
+  if (!m.invert(j, r)) return false;
   row.w[0] = p, row.w[1] = v, row.w[2] = a;
   Pair* mi = row.m_inv;
-  mi[0] = j00 * r, mi[1] = j01 * r, mi[2] = j02 * r;
-  mi[3] = j11 * r, mi[4] = j12 * r, mi[5] = j22 * r;
-  if (i + 1 < n_) {
+  for (int e = 0; e < 6; ++e) mi[e] = j[e] * r;
+  if (with_next) {
     // A_{i+1} W_{i+1} adj(M_i) = [p, T' v, a13' a; 0, v, T' a; 0, 0, a] adj(M_i) =: X;
     // K = -X / det and Q_{i+1} = X (A_{i+1} W_{i+1})^T / det.
     const SampleDynamics& dn = stage(i + 1).dynamics;
     const Pair tv = dn.T * v, sa = dn.a13 * a, ta = dn.T * a;
-    const Pair c0[3] = {j00, j01, j02}, c1[3] = {j01, j11, j12}, c2[3] = {j02, j12, j22};
+    const Pair c0[3] = {j[0], j[1], j[2]}, c1[3] = {j[1], j[3], j[4]}, c2[3] = {j[2], j[4], j[5]};
     Pair x[9];
-    for (int j = 0; j < 3; ++j) {
-      x[j] = p * c0[j] + tv * c1[j] + sa * c2[j];
-      x[3 + j] = v * c1[j] + ta * c2[j];
-      x[6 + j] = a * c2[j];
+    for (int e = 0; e < 3; ++e) {
+      x[e] = p * c0[e] + tv * c1[e] + sa * c2[e];
+      x[3 + e] = v * c1[e] + ta * c2[e];
+      x[6 + e] = a * c2[e];
     }
     const Pair nr = -r;
-    for (int j = 0; j < 9; ++j) row.k[j] = x[j] * nr;
+    for (int e = 0; e < 9; ++e) row.k[e] = x[e] * nr;
     Pair* q = row.q_next;
     q[0] = (x[0] * p + x[1] * tv + x[2] * sa) * r;
     q[1] = (x[1] * v + x[2] * ta) * r;
@@ -221,6 +263,51 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_decoupled(int i) {
     q[5] = x[8] * a * r;
   }
   return true;
+}
+
+// A backward row (eq. 5.16-5.17), decoupled: P_i = S_ii - R_i with R_i from row i + 1 (0 for
+// the last row), P_i^-1 by its adjugate; with AW = A_i W_i (A_i of stage i, W_i of stage
+// i - 1) and Y = (AW)^T adj(P_i): G_{i-1,i} = S_{i-1,i} P_i^-1 = -Y / det and
+// R_{i-1} = (AW)^T P_i^-1 AW = Y AW / det.
+ZMPC_FLATTEN BlockTridiagonalSchur::BackwardRow BlockTridiagonalSchur::factor_backward(int i) {
+  const SchurStage& s = stage(i);
+  const RotatedWeights w = rotated(s);
+  const Pair p(w.zx, w.zy), v(w.vx, w.vy), a(w.ax, w.ay), du(s.d_jerk(0), s.d_jerk(1));
+  Pair prev[3];  // W_i
+  if (i > 0) {
+    const RotatedWeights u = rotated(stage(i - 1));
+    prev[0] = Pair(u.zx, u.zy), prev[1] = Pair(u.vx, u.vy), prev[2] = Pair(u.ax, u.ay);
+  }
+  DecoupledRow* bottom = bottoms_[bank_].data();
+  DecoupledPivot m(s.dynamics, p, v, a, du, i > 0 ? prev : nullptr,
+                   i + 1 < n_ ? bottom[i + 1].q_next : nullptr);
+  Pair j[6], r, conditioning;
+  if (!m.invert(j, r, &conditioning)) return BackwardRow::not_positive;
+  if (!(conditioning.minCoeff() >= kBackwardConditioning)) return BackwardRow::ill_conditioned;
+  DecoupledRow& row = bottom[i];
+  for (int e = 0; e < 6; ++e) row.m_inv[e] = j[e] * r;
+  if (i == 0) return BackwardRow::ok;
+  // (AW)^T = [p', 0, 0; T v', v', 0; a13 a', T a', a'] with W_i = diag(p', v', a').
+  const double T = s.dynamics.T, a13 = s.dynamics.a13;
+  const Pair &pp = prev[0], &pv = prev[1], &pa = prev[2];
+  const Pair tv = T * pv, sa = a13 * pa, ta = T * pa;
+  const Pair c0[3] = {j[0], j[1], j[2]}, c1[3] = {j[1], j[3], j[4]}, c2[3] = {j[2], j[4], j[5]};
+  Pair y[9];
+  for (int e = 0; e < 3; ++e) {
+    y[e] = pp * c0[e];
+    y[3 + e] = tv * c0[e] + pv * c1[e];
+    y[6 + e] = sa * c0[e] + ta * c1[e] + pa * c2[e];
+  }
+  const Pair nr = -r;
+  for (int e = 0; e < 9; ++e) row.k[e] = y[e] * nr;
+  Pair* q = row.q_next;  // R_{i-1}, upper triangle
+  q[0] = y[0] * pp * r;
+  q[1] = (y[0] * tv + y[1] * pv) * r;
+  q[2] = (y[0] * sa + y[1] * ta + y[2] * pa) * r;
+  q[3] = (y[3] * tv + y[4] * pv) * r;
+  q[4] = (y[3] * sa + y[4] * ta + y[5] * pa) * r;
+  q[5] = (y[6] * sa + y[7] * ta + y[8] * pa) * r;
+  return BackwardRow::ok;
 }
 
 namespace {
@@ -260,7 +347,8 @@ ZMPC_FLATTEN inline void apply_m_inv(const Pair* ll, const Pair* lt, const Pair*
 // L and 1/d; G_{i+1} = A_{i+1} W_{i+1} = -S_{i+1,i} (14 nonzeros) and, with
 // Y = G L^-T, Q_{i+1} = G M_i^-1 G^T = Y diag(1/d) Y^T and K_{i+1,i} = -Y diag(1/d) L^-1. Its predecessor may be decoupled (the
 // first coupled row): then Q_i is block diagonal (the decoupled row's q_next).
-ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
+ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i, CoupledRow& row,
+                                                        const Pair* r_next, bool with_next) {
   const std::size_t ui = static_cast<std::size_t>(i);
   const SchurStage& s = stage(i);
   const SampleDynamics& d = s.dynamics;
@@ -307,8 +395,16 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
       }
     }
   }
+  if (r_next) {  // - R_i of the backward rows, at the junction (eq. 5.18): per axis
+    ZMPC_UNROLL
+    for (int ax = 0; ax < 2; ++ax) {
+      const int o = 3 * ax;
+      const Pair* q = r_next;
+      m[o][o] -= q[0](ax), m[o][o + 1] -= q[1](ax), m[o][o + 2] -= q[2](ax);
+      m[o + 1][o + 1] -= q[3](ax), m[o + 1][o + 2] -= q[4](ax), m[o + 2][o + 2] -= q[5](ax);
+    }
+  }
   // M_i = L diag(d) L^T, L unit lower (eq. 5.14); M_i > 0 iff every d > 0.
-  CoupledRow& row = coupled_rows_[ui];
   double l[6][6], dd[6], rd[6];
   ZMPC_UNROLL
   for (int j = 0; j < 6; ++j) {
@@ -340,7 +436,7 @@ ZMPC_FLATTEN bool BlockTridiagonalSchur::factor_coupled(int i) {
         row.lt[n++] = Pair(entry(k, 2 * p), entry(k, 2 * p + 1));
     row.rd[0] = Pair(rd[0], rd[1]), row.rd[1] = Pair(rd[2], rd[3]), row.rd[2] = Pair(rd[4], rd[5]);
   }
-  if (i + 1 < n_) {
+  if (with_next) {
     // G = A_{i+1} W_{i+1} (eq. 5.13): per axis [p, T' v, a13' a; 0, v, T' a; 0, 0, a], and
     // W's x-y entry at (0, 3) and (3, 0).
     const SampleDynamics& dn = stage(i + 1).dynamics;
@@ -410,60 +506,130 @@ bool BlockTridiagonalSchur::factor(int first) {
 
 bool BlockTridiagonalSchur::factor_unconstrained() { return factor_bank(1, 0); }
 
+int BlockTridiagonalSchur::choose_junction() const {
+  // Right after the last stage that couples x and y, so that the coupled rows end there and
+  // the backward rows read decoupled stages only; N - 1 (the forward factor) if none does.
+  for (int i = n_ - 1; i >= 0; --i) {
+    const SchurStage& st = stages_[static_cast<std::size_t>(i)];
+    if (st.sin_theta != 0.0 && rotated(st).zxy != 0.0) return std::min(i + 1, n_ - 1);
+  }
+  return n_ - 1;
+}
+
 bool BlockTridiagonalSchur::factor_bank(int bank, int first) {
   bank_ = bank;
+  int junction = choose_junction();
+  const SchurStage* current = stages_.data();
+  // Backward rows (after the junction) keep their factor while their stages i - 1..N-1 did
+  // not change since they were factored for this N (eq. 5.16).
+  int& bottom_from = bottom_from_[bank];
+  SchurStage* bottom_saved = bottom_inputs_[bank].data();
+  if (bottom_n_[bank] != n_) bottom_from = n_, bottom_n_[bank] = n_;
+  int s = n_ - 1;  // stages s + 1..N-1 are unchanged
+  while (s >= std::max(bottom_from - 1, junction) &&
+         same_bits(bottom_saved + s, current + s, sizeof(SchurStage)))
+    --s;
+  const int valid_from = std::min(std::max(bottom_from, s + 2), n_);
+  int i = valid_from - 1;
+  BackwardRow status = BackwardRow::ok;
+  for (; i > junction; --i)
+    if ((status = factor_backward(i)) != BackwardRow::ok) break;
+  if (valid_from - 1 > junction) {  // the stages the rows just factored read
+    const int lo = std::max(i, junction);
+    std::copy(current + lo, current + valid_from, bottom_saved + lo);
+  }
+  bottom_from = status == BackwardRow::ok ? junction + 1 : i + 1;
+  int bottom_kept = n_ - std::max(valid_from, junction + 1);
+  kept_rows_ = bottom_kept;
+  if (status == BackwardRow::not_positive) {
+    junction_[bank] = -1;
+    return false;
+  }
+  if (status == BackwardRow::ill_conditioned) junction = n_ - 1, bottom_kept = kept_rows_ = 0;
+
   int& factored = factored_rows_[bank];
   SchurStage* saved = inputs_[bank].data();
-  const SchurStage* current = stages_.data();
-  // Rows whose stage did not change since they were factored keep their factor, as long as
-  // every row before them does (the factor is a recursion down the rows, eq. 5.6). The last
-  // row kept also read the next stage's T and a13 (K_{i+1,i}); the last row factored may
-  // have had no next stage.
+  // Forward rows whose stage did not change since they were factored keep their factor, as
+  // long as every row before them does (the factor is a recursion down the rows, eq. 5.6).
+  // The last row kept also read the next stage's T and a13 (K_{i+1,i}), saved with it.
   first = std::min(first, factored);
-  while (first < n_ && first < factored &&
+  while (first < junction && first < factored &&
          same_bits(saved + first, current + first, sizeof(SchurStage)))
     ++first;
   if (first > 0 && first < n_) {
     const SampleDynamics &was = saved[first].dynamics, &is = stage(first).dynamics;
-    if (first == factored || !same_bits(&was.T, &is.T, sizeof(double)) ||
-        !same_bits(&was.a13, &is.a13, sizeof(double)))
+    if (!same_bits(&was.T, &is.T, sizeof(double)) || !same_bits(&was.a13, &is.a13, sizeof(double)))
       --first;
   }
-  kept_rows_ = first;
+  const int top_kept = first;
+  kept_rows_ = bottom_kept + std::min(top_kept, junction);
+  // Rows from `first` on were not checked: they may have been factored from other stages.
   factored = first;
   // Rows before `first` keep their factor, and so the first coupled row if it is among them.
   if (bank == 0 && (first == 0 || !coupled(first - 1))) first_coupled_ = n_;
-  bool ok = true;
-  for (int i = first; i < n_; ++i) {
-    // Block rows up to i are x/y decoupled while no stage up to i couples them (eq. 5.4).
-    const std::size_t ui = static_cast<std::size_t>(i);
-    const bool coupled_before = i > 0 && coupled(i - 1);
-    const bool couples = coupled_before || rotated(stage(i)).zxy != 0.0;
-    if (couples && bank != 0) {  // bank 1 holds decoupled rows only
-      std::copy(current + first, current + i, saved + first);
-      factored = i;
-      return factor_bank(0, 0);
+  if (first < junction) {
+    bool ok = true;
+    int r = first;
+    for (; r < junction; ++r) {
+      // Block rows up to r are x/y decoupled while no stage up to r couples them (eq. 5.4).
+      const std::size_t ur = static_cast<std::size_t>(r);
+      const bool coupled_before = r > 0 && coupled(r - 1);
+      const bool couples = coupled_before || rotated(stage(r)).zxy != 0.0;
+      if (couples && bank != 0) {  // bank 1 holds decoupled rows only
+        std::copy(current + first, current + r + 1, saved + first);
+        factored = r;
+        return factor_bank(0, 0);
+      }
+      if (bank == 0) {
+        coupled_[ur] = couples;
+        if (couples && !coupled_before) first_coupled_ = r;
+      }
+      if (!(couples ? factor_coupled(r, coupled_rows_[ur], nullptr, true)
+                    : factor_decoupled(r, rows()[ur], nullptr, true))) {
+        ok = false;
+        break;
+      }
+      factored = r + 1;
     }
-    if (bank == 0) {
-      coupled_[ui] = couples;
-      if (couples && !coupled_before) first_coupled_ = i;
+    // The stages of the rows just factored and the next one, read by the last (K_{r+1,r}).
+    std::copy(current + first, current + std::min(r + 1, n_), saved + first);
+    if (!ok) {
+      junction_[bank] = -1;
+      return false;
     }
-    if (!(couples ? factor_coupled(i) : factor_decoupled(i))) {
-      ok = false;
-      break;
-    }
-    factored = i + 1;
   }
-  // The stages of the rows just factored, in one copy.
-  std::copy(current + first, current + factored, saved + first);
-  return ok;
+  // The junction row: M_J = S_JJ - Q_J - R_J (eq. 5.18), kept when nothing it reads changed.
+  const bool keep_junction = junction_[bank] == junction && top_kept >= junction &&
+                             valid_from <= junction + 1 &&
+                             same_bits(&junction_inputs_[bank], current + junction,
+                                       sizeof(SchurStage));
+  kept_rows_ = std::min(top_kept, junction) + bottom_kept + (keep_junction ? 1 : 0);
+  if (keep_junction) return true;
+  const bool couples =
+      (junction > 0 && coupled(junction - 1)) || rotated(stage(junction)).zxy != 0.0;
+  if (couples && bank != 0) return factor_bank(0, 0);
+  junction_[bank] = -1;
+  const Pair* r_next =
+      junction + 1 < n_ ? bottoms_[bank][static_cast<std::size_t>(junction) + 1].q_next : nullptr;
+  if (!(couples ? factor_coupled(junction, junction_coupled_rows_[bank], r_next, false)
+                : factor_decoupled(junction, junction_rows_[bank], r_next, false)))
+    return false;
+  junction_[bank] = junction;
+  junction_coupled_[bank] = couples;
+  junction_inputs_[bank] = stage(junction);
+  return true;
 }
 
-// S x = b by S = K M K^T (K z = b, w = M^-1 z, K^T x = w; eq. 5.15): on the decoupled rows
-// each step one 3x3 product per axis on the critical path, on the coupled rows one 6x6
+// S x = b by the twisted factor (eq. 5.15, 5.19): forward over the rows before the junction
+// (K z = b, w = M^-1 z), backward over those after it (y = b - G y', v = P^-1 y), the
+// junction's x from both, then outwards x = w - K^T x' and x = v - G^T x'. On the decoupled
+// rows each step one 3x3 product per axis on the critical path, on the coupled rows one 6x6
 // product; no divisions.
 ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
-  const int c = bank_ == 0 && first_coupled_ < n_ ? first_coupled_ : n_;
+  const int j = junction_[bank_];
+  const bool junction_couples = junction_coupled_[bank_];
+  const int c = std::min(bank_ == 0 && first_coupled_ < n_ ? first_coupled_ : n_, j);
+  const DecoupledRow* bottom = bottoms_[bank_].data();
   Pair z0 = Pair::Zero(), z1 = Pair::Zero(), z2 = Pair::Zero();  // z of the previous row
   for (int i = 0; i < c; ++i) {  // forward over the decoupled rows
     double* bi = b.col(i).data();
@@ -480,12 +646,15 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     store_pair(bi, 1, mi[1] * y0 + mi[3] * y1 + mi[4] * y2);
     store_pair(bi, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
   }
-  // The coupled rows by pairs of entries (0 1, 2 3, 4 5): b's columns are contiguous.
+  // The coupled rows (and a coupled junction) by pairs of entries (0 1, 2 3, 4 5): b's
+  // columns are contiguous. extra: the backward rows' term at the junction, by pairs.
   Pair zp[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};  // z of the previous coupled row
-  for (int i = c; i < n_; ++i) {  // forward over the coupled rows: K z = b, w = M^-1 z
+  auto coupled_forward = [&](int i, const CoupledRow& row, const Pair* extra) {
     const std::size_t ui = static_cast<std::size_t>(i);
     double* bi = b.col(i).data();
     Pair z[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
+    if (extra)
+      for (int p = 0; p < 3; ++p) z[p] -= extra[p];
     if (i > 0 && i == c) {  // K_{c,c-1} of the last decoupled row, per axis
       const Pair* k = rows()[ui - 1].k;
       const Pair y0 = k[0] * z0 + k[1] * z1 + k[2] * z2;
@@ -503,42 +672,94 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     }
     ZMPC_UNROLL
     for (int p = 0; p < 3; ++p) zp[p] = z[p];
-    const CoupledRow& row = coupled_rows_[ui];
     Pair wi[3];  // off the critical path
     apply_m_inv(row.ll, row.lt, row.rd, z, wi);
     ZMPC_UNROLL
     for (int p = 0; p < 3; ++p) bi[2 * p] = wi[p](0), bi[2 * p + 1] = wi[p](1);
+  };
+  for (int i = c; i < j; ++i)  // forward over the coupled rows: K z = b, w = M^-1 z
+    coupled_forward(i, coupled_rows_[static_cast<std::size_t>(i)], nullptr);
+  // Backward over the rows after the junction: y_i = b_i - G_{i,i+1} y_{i+1}, v_i = P_i^-1 y_i.
+  Pair g0 = Pair::Zero(), g1 = Pair::Zero(), g2 = Pair::Zero();  // y of the next row
+  for (int i = n_ - 1; i > j; --i) {
+    double* bi = b.col(i).data();
+    Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
+    if (i + 1 < n_) {
+      const Pair* k = bottom[i + 1].k;
+      y0 -= k[0] * g0 + k[1] * g1 + k[2] * g2;
+      y1 -= k[3] * g0 + k[4] * g1 + k[5] * g2;
+      y2 -= k[6] * g0 + k[7] * g1 + k[8] * g2;
+    }
+    g0 = y0, g1 = y1, g2 = y2;
+    const Pair* mi = bottom[i].m_inv;
+    store_pair(bi, 0, mi[0] * y0 + mi[1] * y1 + mi[2] * y2);
+    store_pair(bi, 1, mi[1] * y0 + mi[3] * y1 + mi[4] * y2);
+    store_pair(bi, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
   }
-  Pair xn[3] = {Pair::Zero(), Pair::Zero(), Pair::Zero()};  // x of the next coupled row
-  for (int i = n_ - 1; i >= c; --i) {  // backward over the coupled rows: x = w - K^T x'
+  // The junction: z_J = b_J - K_{J,J-1} z_{J-1} - G_{J,J+1} y_{J+1}, x_J = M_J^-1 z_J.
+  Pair e0 = Pair::Zero(), e1 = Pair::Zero(), e2 = Pair::Zero();  // G_{J,J+1} y_{J+1}
+  if (j + 1 < n_) {
+    const Pair* k = bottom[j + 1].k;
+    e0 = k[0] * g0 + k[1] * g1 + k[2] * g2;
+    e1 = k[3] * g0 + k[4] * g1 + k[5] * g2;
+    e2 = k[6] * g0 + k[7] * g1 + k[8] * g2;
+  }
+  double* bj = b.col(j).data();
+  if (junction_couples) {
+    const Pair extra[3] = {Pair(e0(0), e1(0)), Pair(e2(0), e0(1)), Pair(e1(1), e2(1))};
+    coupled_forward(j, junction_coupled_rows_[bank_], extra);
+  } else {  // the rows before are decoupled too
+    Pair y0 = load_pair(bj, 0) - e0, y1 = load_pair(bj, 1) - e1, y2 = load_pair(bj, 2) - e2;
+    if (j > 0) {
+      const Pair* k = rows()[j - 1].k;
+      y0 -= k[0] * z0 + k[1] * z1 + k[2] * z2;
+      y1 -= k[3] * z0 + k[4] * z1 + k[5] * z2;
+      y2 -= k[6] * z0 + k[7] * z1 + k[8] * z2;
+    }
+    const Pair* mi = junction_rows_[bank_].m_inv;
+    store_pair(bj, 0, mi[0] * y0 + mi[1] * y1 + mi[2] * y2);
+    store_pair(bj, 1, mi[1] * y0 + mi[3] * y1 + mi[4] * y2);
+    store_pair(bj, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
+  }
+  // Backward over the coupled rows before the junction: x = w - K^T x'.
+  Pair xn[3] = {Pair(bj[0], bj[1]), Pair(bj[2], bj[3]), Pair(bj[4], bj[5])};  // x of the next
+  for (int i = j - 1; i >= c; --i) {
     double* bi = b.col(i).data();
     Pair x[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
-    if (i + 1 < n_) {
-      const Pair* k = coupled_rows_[static_cast<std::size_t>(i)].kr;
+    const Pair* k = coupled_rows_[static_cast<std::size_t>(i)].kr;
+    ZMPC_UNROLL
+    for (int r = 0; r < 6; ++r) {
+      const double xr = lane(xn, r);
       ZMPC_UNROLL
-      for (int r = 0; r < 6; ++r) {
-        const double xr = lane(xn, r);
-        ZMPC_UNROLL
-        for (int p = 0; p < 3; ++p) x[p] -= k[3 * r + p] * xr;
-      }
+      for (int p = 0; p < 3; ++p) x[p] -= k[3 * r + p] * xr;
     }
     ZMPC_UNROLL
     for (int p = 0; p < 3; ++p) bi[2 * p] = x[p](0), bi[2 * p + 1] = x[p](1), xn[p] = x[p];
   }
   Pair x0 = Pair::Zero(), x1 = Pair::Zero(), x2 = Pair::Zero();  // x of the next row
-  if (c < n_ && c > 0) {
+  if (c > 0) {  // row c (coupled, or the junction) is final
     const double* bn = b.col(c).data();
     x0 = load_pair(bn, 0), x1 = load_pair(bn, 1), x2 = load_pair(bn, 2);
   }
   for (int i = c - 1; i >= 0; --i) {  // backward over the decoupled rows: x = w - K^T x'
     double* bi = b.col(i).data();
     Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
-    if (i + 1 < n_) {
-      const Pair* k = rows()[i].k;
-      y0 -= k[0] * x0 + k[3] * x1 + k[6] * x2;
-      y1 -= k[1] * x0 + k[4] * x1 + k[7] * x2;
-      y2 -= k[2] * x0 + k[5] * x1 + k[8] * x2;
-    }
+    const Pair* k = rows()[i].k;
+    y0 -= k[0] * x0 + k[3] * x1 + k[6] * x2;
+    y1 -= k[1] * x0 + k[4] * x1 + k[7] * x2;
+    y2 -= k[2] * x0 + k[5] * x1 + k[8] * x2;
+    store_pair(bi, 0, y0), store_pair(bi, 1, y1), store_pair(bi, 2, y2);
+    x0 = y0, x1 = y1, x2 = y2;
+  }
+  // Forward over the rows after the junction: x_i = v_i - G_{i-1,i}^T x_{i-1}.
+  x0 = load_pair(bj, 0), x1 = load_pair(bj, 1), x2 = load_pair(bj, 2);
+  for (int i = j + 1; i < n_; ++i) {
+    double* bi = b.col(i).data();
+    Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
+    const Pair* k = bottom[i].k;
+    y0 -= k[0] * x0 + k[3] * x1 + k[6] * x2;
+    y1 -= k[1] * x0 + k[4] * x1 + k[7] * x2;
+    y2 -= k[2] * x0 + k[5] * x1 + k[8] * x2;
     store_pair(bi, 0, y0), store_pair(bi, 1, y1), store_pair(bi, 2, y2);
     x0 = y0, x1 = y1, x2 = y2;
   }
@@ -546,7 +767,7 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
 
 Matrix6 BlockTridiagonalSchur::q_block(int i) const {
   Matrix6 q = Matrix6::Zero();
-  if (i == 0) return q;
+  if (i == 0 || i > junction_[bank_]) return q;  // after the junction: R_i instead
   const std::size_t up_row = static_cast<std::size_t>(i - 1);
   if (coupled(i - 1)) {
     for (int r = 0; r < 6; ++r)
@@ -575,16 +796,31 @@ Eigen::MatrixXd BlockTridiagonalSchur::dense_matrix() const {
   return s;
 }
 
+Matrix6 BlockTridiagonalSchur::r_block(int i) const {
+  Matrix6 q = Matrix6::Zero();
+  if (i + 1 >= n_ || i < junction_[bank_]) return q;
+  const Pair* p = bottoms_[bank_][static_cast<std::size_t>(i) + 1].q_next;
+  for (int ax = 0; ax < 2; ++ax) {
+    const int o = 3 * ax;
+    const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) q(o + r, o + c) = p[idx[r][c]](ax);
+  }
+  return q;
+}
+
 Eigen::MatrixXd BlockTridiagonalSchur::dense_factor() const {
-  // L_ii = chol(M_i) (per axis on decoupled rows) and L_{i+1,i} = K_{i+1,i} L_ii.
+  // F = T D^(1/2): F_ii = chol(D_i) (per axis on decoupled rows), F_{i+1,i} = K_{i+1,i} F_ii
+  // before the junction, F_{i-1,i} = G_{i-1,i} F_ii after it (eq. 5.19).
+  const int j = junction_[bank_];
   Eigen::MatrixXd l = Eigen::MatrixXd::Zero(6 * n_, 6 * n_);
   for (int i = 0; i < n_; ++i) {
     const std::size_t ui = static_cast<std::size_t>(i);
-    if (coupled(i)) {  // L_ii = chol(M_i), M_i = S_ii - Q_i (eq. 5.12)
-      const Matrix6 m = diagonal_block(i) - q_block(i);
+    const Matrix6 m = diagonal_block(i) - q_block(i) - r_block(i);  // D_i (eq. 5.12, 5.18)
+    if (i == j ? junction_coupled_[bank_] : i < j && coupled(i)) {
       const Matrix6 li = m.llt().matrixL();
       l.block<6, 6>(6 * i, 6 * i) = li;
-      if (i + 1 < n_) {  // L_{i+1,i} = K_{i+1,i} L_ii
+      if (i < j) {  // F_{i+1,i} = K_{i+1,i} F_ii
         Matrix6 k;
         for (int r = 0; r < 6; ++r)
           for (int q = 0; q < 6; ++q) k(r, q) = coupled_rows_[ui].kc[3 * q + r / 2](r % 2);
@@ -592,18 +828,17 @@ Eigen::MatrixXd BlockTridiagonalSchur::dense_factor() const {
       }
       continue;
     }
-    const DecoupledRow& row = rows()[ui];
-    const Matrix6 m = diagonal_block(i) - q_block(i);  // M_i, block diagonal here
     for (int ax = 0; ax < 2; ++ax) {
       const Matrix3 mm = m.block<3, 3>(3 * ax, 3 * ax);
       const Matrix3 li = mm.llt().matrixL();
       l.block<3, 3>(6 * i + 3 * ax, 6 * i + 3 * ax) = li;
-      if (i + 1 < n_) {
-        Matrix3 k;
-        for (int r = 0; r < 3; ++r)
-          for (int q = 0; q < 3; ++q) k(r, q) = row.k[3 * r + q](ax);
-        l.block<3, 3>(6 * (i + 1) + 3 * ax, 6 * i + 3 * ax) = k * li;
-      }
+      if (i == j) continue;
+      const Pair* g = i < j ? rows()[ui].k : bottoms_[bank_][ui].k;
+      Matrix3 k;
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q) k(r, q) = g[3 * r + q](ax);
+      const int other = i < j ? i + 1 : i - 1;  // K_{i+1,i} below, G_{i-1,i} above
+      l.block<3, 3>(6 * other + 3 * ax, 6 * i + 3 * ax) = k * li;
     }
   }
   return l;

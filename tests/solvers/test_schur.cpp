@@ -1,10 +1,13 @@
 // The block-tridiagonal Schur complement and its factorisation, block by block against dense
-// Eigen: S against E D E^T assembled from the dynamics, L against Eigen's LLT, and the
-// partial refactorisation after one sample's weights change (the update / downdate).
+// Eigen: S against E D E^T assembled from the dynamics, the twisted factor F against Eigen's
+// LLT of S in the factor's elimination order (rows before the junction forward, the others
+// backward, the junction last: the Cholesky factor of S itself when the junction is the
+// last row), and the partial refactorisation after one sample's weights change.
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
@@ -66,6 +69,25 @@ double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).norm() / std::max(1e-300, b.norm());
 }
 
+// The twisted factor of S for junction J by a dense LLT (eq. 5.19): block rows eliminated
+// in the order 0..J-1, N-1..J+1, J, F = P^T L P with P S P^T = L L^T; L of S when J = N - 1.
+Eigen::MatrixXd twisted_reference(const Eigen::MatrixXd& dense, int n, int junction) {
+  std::vector<int> order;
+  for (int i = 0; i < junction; ++i) order.push_back(i);
+  for (int i = n - 1; i > junction; --i) order.push_back(i);
+  order.push_back(junction);
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  for (int k = 0; k < n; ++k)
+    p.block<6, 6>(6 * k, 6 * order[static_cast<std::size_t>(k)]).setIdentity();
+  const Eigen::LLT<Eigen::MatrixXd> llt(p * dense * p.transpose());
+  EXPECT_EQ(llt.info(), Eigen::Success);
+  const Eigen::MatrixXd l = llt.matrixL();
+  return p.transpose() * l * p;
+}
+Eigen::MatrixXd twisted_reference(const BlockTridiagonalSchur& s) {
+  return twisted_reference(s.dense_matrix(), s.size(), s.junction());
+}
+
 class SchurSweep : public ::testing::TestWithParam<int> {};
 
 TEST_P(SchurSweep, BlocksMatchDenseSchurComplement) {
@@ -89,8 +111,7 @@ TEST_P(SchurSweep, FactorMatchesEigenLlt) {
   const Eigen::MatrixXd dense = s.dense_matrix();
   const Eigen::LLT<Eigen::MatrixXd> llt(dense);
   ASSERT_EQ(llt.info(), Eigen::Success);
-  const Eigen::MatrixXd l_ref = llt.matrixL();
-  EXPECT_LT(relative_error(s.dense_factor(), l_ref), 1e-9);
+  EXPECT_LT(relative_error(s.dense_factor(), twisted_reference(s)), 1e-9);
   const Eigen::MatrixXd l = s.dense_factor();
   EXPECT_LT(relative_error(l * l.transpose(), dense), 1e-13);
 
@@ -118,10 +139,8 @@ TEST_P(SchurSweep, PartialRefactorAfterUpdateAndDowndate) {
     Vector6& d = s.stage(j).d_state;
     d(c) = d(c) == 0.0 ? 1.0 / 2000.0 : 0.0;  // toggle: free <-> fixed
     ASSERT_TRUE(s.factor(j));
-    const Eigen::LLT<Eigen::MatrixXd> llt(s.dense_matrix());
-    ASSERT_EQ(llt.info(), Eigen::Success);
-    const Eigen::MatrixXd l_ref = llt.matrixL();
-    EXPECT_LT(relative_error(s.dense_factor(), l_ref), 1e-9) << "change " << change << " at " << j;
+    EXPECT_LT(relative_error(s.dense_factor(), twisted_reference(s)), 1e-9)
+        << "change " << change << " at " << j;
   }
 }
 
@@ -145,9 +164,7 @@ TEST(Schur, ReuseAcrossSizesAndCoupling) {
     s.set_size(n);
     for (int i = 0; i < n; ++i) s.stage(i) = fresh.stage(i);
     ASSERT_TRUE(s.factor());
-    const Eigen::LLT<Eigen::MatrixXd> llt(s.dense_matrix());
-    const Eigen::MatrixXd l_ref = llt.matrixL();
-    EXPECT_LT(relative_error(s.dense_factor(), l_ref), 1e-9) << "n " << n;
+    EXPECT_LT(relative_error(s.dense_factor(), twisted_reference(s)), 1e-9) << "n " << n;
     Matrix6X b = Matrix6X::Random(6, n), x = b;
     s.solve(x);
     const Eigen::Map<const Eigen::VectorXd> xv(x.data(), 6 * n), bv(b.data(), 6 * n);
@@ -155,11 +172,12 @@ TEST(Schur, ReuseAcrossSizesAndCoupling) {
   }
 }
 
-// factor() keeps the rows whose inputs repeat, up to the first changed one, as a walk's next
-// QP repeats the first stages of the previous one: the count it keeps follows from the change
-// (stage j's weights or rotation: rows 0..j-1; its T and h, which row j - 1 reads through
-// K_{j,j-1}: rows 0..j-2; a smaller size: all; a larger one: all but the old last row), and
-// the factor and a solve are the bits of a fresh one.
+// factor() keeps the rows whose inputs repeat, as a walk's next QP repeats the first stages
+// of the previous one: at least the forward rows up to the first changed one (stage j's
+// weights or rotation: rows 0..j-1; its T and h, which row j - 1 reads through K_{j,j-1}:
+// rows 0..j-2; a new size: all), as far as the old and the new junction J both allow; the
+// factor and a solve are the bits of a fresh one (the backward rows: DoesNotKeepARowThatFailed
+// and KeepsTheBackwardRowsAfterTheLastChange).
 TEST(Schur, KeepsTheRowsWhoseInputsRepeat) {
   constexpr int kCap = 40;
   std::mt19937_64 rng(77);
@@ -173,44 +191,45 @@ TEST(Schur, KeepsTheRowsWhoseInputsRepeat) {
   EXPECT_EQ(s.kept_rows(), kCap) << "nothing changed";
   int n = kCap;
   for (int change = 0; change < 40; ++change) {
-    int expected = 0;
     const int j = std::min(pick(rng), n - 1);
+    const int junction_before = s.junction();
     SchurStage& st = s.stage(j);
+    int forward = j;  // the forward rows kept, before the junctions' limit
     switch (change % 5) {
       case 0:  // toggle the x ZMP: fixed <-> free
         st.d_state(0) = st.d_state(0) == 0.0 ? 1.0 / 2000.0 : 0.0;
-        expected = j;
         break;
       case 1: {  // rotate the support
         const double theta = 6.3 * u(rng);
         st.cos_theta = std::cos(theta), st.sin_theta = std::sin(theta);
-        expected = j;
         break;
       }
       case 2:  // the jerk weight
         st.d_jerk *= 1.5;
-        expected = j;
         break;
       case 3:  // a new sample length: row j - 1 reads it
         st.dynamics = SampleDynamics::make(st.dynamics.T * 1.1, 0.05, 0.06);
-        expected = std::max(j - 1, 0);
+        forward = -1;  // below
         break;
-      default: {  // a new size, the stages kept; a grown last row needs its K again
-        const int next = 1 + pick(rng);
-        expected = next <= n ? next : n - 1;  // the old last row may have had no K
-        n = next;
+      default:  // a new size, the stages kept: every forward row has its K_{i+1,i}
+        n = 1 + pick(rng);
         s.set_size(n);
+        forward = n;
         break;
-      }
     }
     ASSERT_TRUE(s.factor());
     const std::string what = "change " + std::to_string(change) + " at " + std::to_string(j);
-    EXPECT_EQ(s.kept_rows(), expected) << what;
+    const int limit = std::min(junction_before, s.junction());
+    if (forward < 0) forward = j <= limit ? std::max(j - 1, 0) : limit;
+    forward = std::min(forward, limit);
+    EXPECT_GE(s.kept_rows(), forward) << what;
+    EXPECT_LE(s.kept_rows(), n) << what;
     BlockTridiagonalSchur fresh;
     fresh.reserve(n);
     fresh.set_size(n);
     for (int i = 0; i < n; ++i) fresh.stage(i) = s.stage(i);
     ASSERT_TRUE(fresh.factor());
+    EXPECT_EQ(s.junction(), fresh.junction()) << what << ": the junction is the stages'";
     Matrix6X b(6, n);
     for (int i = 0; i < b.size(); ++i) b.data()[i] = u(rng) - 0.5;
     Matrix6X x = b, x_fresh = b;
@@ -221,26 +240,84 @@ TEST(Schur, KeepsTheRowsWhoseInputsRepeat) {
   }
 }
 
-// A row whose factor failed is not kept: the next factor() redoes it.
+// A row whose factor failed is not kept: the next factor() redoes it. Forward rows (theta = 0:
+// the junction is the last row), and backward ones after a junction at row 3.
 TEST(Schur, DoesNotKeepARowThatFailed) {
-  std::mt19937_64 rng(78);
+  for (const bool twisted : {false, true}) {
+    std::mt19937_64 rng(78);
+    BlockTridiagonalSchur s;
+    randomise(s, 10, rng, 0.0);
+    for (int i = 0; i < 10; ++i) {
+      SchurStage& st = s.stage(i);
+      st.dynamics = SampleDynamics::make(0.02, 0.08, 0.08);  // walking stages
+      st.d_state << 1 / 2000.0, 1 / 150.0, 1 / 0.02, 1 / 2000.0, 1 / 150.0, 1 / 0.02;
+      st.cos_theta = 1.0, st.sin_theta = 0.0;
+    }
+    if (twisted) {  // stage 2 couples x and y: the junction is row 3
+      s.stage(2).cos_theta = std::cos(0.3), s.stage(2).sin_theta = std::sin(0.3);
+      s.stage(2).d_state(0) = 0.0;
+    }
+    ASSERT_TRUE(s.factor());
+    ASSERT_EQ(s.junction(), twisted ? 3 : 9);
+    const Vector6 weights = s.stage(6).d_state;
+    s.stage(6).d_state.setConstant(-1.0);  // S no longer positive definite at rows 6, 7
+    ASSERT_FALSE(s.factor());
+    // Forward: rows 0..5 kept, row 6 failed. Backward: rows 8, 9 kept; row 7 reads stage 6.
+    EXPECT_EQ(s.kept_rows(), twisted ? 2 : 6);
+    s.stage(6).d_state = weights;  // back to the inputs of the first factor
+    ASSERT_TRUE(s.factor());
+    // Forward: rows 0..5 (row 6 is redone). Backward: the rows factored before the failing
+    // one and rows 0..2 before the junction (rows 4..7 are redone, and the junction).
+    EXPECT_EQ(s.kept_rows(), twisted ? 5 : 6);
+    BlockTridiagonalSchur fresh;
+    fresh.reserve(10);
+    fresh.set_size(10);
+    for (int i = 0; i < 10; ++i) fresh.stage(i) = s.stage(i);
+    ASSERT_TRUE(fresh.factor());
+    EXPECT_TRUE(s.dense_factor() == fresh.dense_factor()) << twisted;
+  }
+}
+
+// Walking stages whose only x-y coupling is at stage 2, then also at stage 8 (a rotated
+// support with one ZMP component fixed): the junction is the row after the last one, and a
+// change keeps the forward rows before it and the backward rows from two after it.
+TEST(Schur, KeepsTheBackwardRowsAfterTheLastChange) {
+  constexpr int kN = 20;
   BlockTridiagonalSchur s;
-  randomise(s, 10, rng, 0.0);
+  s.reserve(kN);
+  s.set_size(kN);
+  for (int i = 0; i < kN; ++i) {
+    SchurStage& st = s.stage(i);
+    st.dynamics = SampleDynamics::make(0.02, 0.08, 0.08);
+    st.d_state << 1 / 2000.0, 1 / 150.0, 1 / 0.02, 1 / 2000.0, 1 / 150.0, 1 / 0.02;
+    st.d_jerk.setConstant(1.0);
+  }
+  const auto couple = [&s](int i) {
+    s.stage(i).cos_theta = std::cos(0.3), s.stage(i).sin_theta = std::sin(0.3);
+    s.stage(i).d_state(0) = 0.0;
+  };
+  const auto expect_fresh_bits = [&s](const std::string& what) {
+    BlockTridiagonalSchur fresh;
+    fresh.reserve(kN);
+    fresh.set_size(kN);
+    for (int i = 0; i < kN; ++i) fresh.stage(i) = s.stage(i);
+    ASSERT_TRUE(fresh.factor());
+    EXPECT_TRUE(s.dense_factor() == fresh.dense_factor()) << what;
+    EXPECT_LT(relative_error(s.dense_factor(), twisted_reference(s)), 1e-9) << what;
+  };
+  couple(2);
   ASSERT_TRUE(s.factor());
-  const Vector6 weights = s.stage(6).d_state;
-  s.stage(6).d_state.setConstant(-1.0);  // S no longer positive definite from row 6
-  ASSERT_FALSE(s.factor());
-  EXPECT_EQ(s.kept_rows(), 6);
-  s.stage(6).d_state = weights;  // back to the inputs of the first factor
-  ASSERT_TRUE(s.factor());
-  // Rows 0..5 were factored; the last of them is redone with them as the last row of a
-  // factor (which may have had no K_{i+1,i}), and row 6 is redone.
-  EXPECT_EQ(s.kept_rows(), 5);
-  BlockTridiagonalSchur fresh;
-  randomise(fresh, 10, rng, 0.0);
-  for (int i = 0; i < 10; ++i) fresh.stage(i) = s.stage(i);
-  ASSERT_TRUE(fresh.factor());
-  EXPECT_TRUE(s.dense_factor() == fresh.dense_factor());
+  ASSERT_EQ(s.junction(), 3);
+  s.stage(10).d_jerk *= 1.5;  // rows 10 and 11 read stage 10
+  ASSERT_TRUE(s.factor(10));
+  EXPECT_EQ(s.junction(), 3);
+  EXPECT_EQ(s.kept_rows(), 3 + 8) << "rows 0..2 and 12..19";
+  expect_fresh_bits("a change after the junction");
+  couple(8);
+  ASSERT_TRUE(s.factor(8));
+  EXPECT_EQ(s.junction(), 9);
+  EXPECT_EQ(s.kept_rows(), 3 + 10) << "rows 0..2 and 10..19 (3..8 had no forward factor)";
+  expect_fresh_bits("the junction moved");
 }
 
 // The unconstrained factor (every ZMP free: decoupled rows whatever the rotation) is kept
@@ -312,8 +389,8 @@ void expect_matches_dense(const BlockTridiagonalSchur& s, std::mt19937_64& rng,
   EXPECT_LT(relative_error(dense, e * d.asDiagonal() * e.transpose()), 1e-13) << what;
   const Eigen::LLT<Eigen::MatrixXd> llt(dense);
   ASSERT_EQ(llt.info(), Eigen::Success) << what;
-  const Eigen::MatrixXd l_ref = llt.matrixL(), l = s.dense_factor();
-  EXPECT_LT(relative_error(l, l_ref), 1e-9) << what;
+  const Eigen::MatrixXd l = s.dense_factor();
+  EXPECT_LT(relative_error(l, twisted_reference(s)), 1e-9) << what;
   EXPECT_LT(relative_error(l * l.transpose(), dense), 1e-13) << what;
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Matrix6X b(6, n);

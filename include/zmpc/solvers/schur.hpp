@@ -9,6 +9,14 @@
 // on its critical path. Coupled rows use the same form with 6x6 blocks (eq. 5.12-5.15): M_i^-1
 // as its LDL^T factors, K_{i+1,i} through the sparse S_{i+1,i}; no divisions in the solve.
 //
+// The factor is twisted (eq. 5.16-5.19, docs/formulation.md Sec. 5.7): block rows before a
+// junction row J are factored forward from row 0 as above, rows after it backward from row
+// N-1 (P_i = S_ii - R_i with R_{i-1} = S_{i-1,i} P_i^-1 S_{i,i-1}, decoupled), and row J takes
+// both, M_J = S_JJ - Q_J - R_J. J is the row after the last stage that couples x and y, so
+// that the coupled rows end there instead of at N-1; N-1 (the forward factor) when no stage
+// couples or a backward pivot is ill-conditioned. J is a function of the stages alone, and so
+// is every row's factor; a change at stage j refactors the rows between j and J.
+//
 // Block row i = 0..N-1 is the dynamics from sample i to i+1. Stage i holds what enters
 // it: the dynamics of that interval, the rotation of sample i+1, and the diagonal D of the
 // inverse Hessian for the variables of sample i+1 (cbar_{i+1}, 6 entries; 0 for a fixed
@@ -43,14 +51,16 @@ class BlockTridiagonalSchur {
   SchurStage& stage(int i) { return stages_[static_cast<std::size_t>(i)]; }
   const SchurStage& stage(int i) const { return stages_[static_cast<std::size_t>(i)]; }
 
-  /// Forms S and factors block rows first..N-1; rows before `first` keep their factor,
-  /// which is valid when no stage before `first` changed (eq. 5.7). A change of stage j's
-  /// weights affects block rows j and j+1, so refactor from j. Returns false if S is not
-  /// numerically positive definite.
-  /// Rows from `first` on whose inputs are the same bits as when they were last factored,
-  /// with every row before them kept, keep their factor too: a row's factor is a function of
-  /// its inputs and of its predecessor's factor alone. So a walk's next QP, whose first
-  /// samples repeat the previous QP's stages, refactors only from its first changed stage.
+  /// Forms S and factors it; rows before `first` keep their forward factor, which is valid
+  /// when no stage before `first` changed (eq. 5.7). A change of stage j's weights affects
+  /// block rows j and j+1, so refactor from j. Returns false if S is not numerically
+  /// positive definite.
+  /// Rows whose inputs are the same bits as when they were last factored keep their factor:
+  /// forward rows while every row before them does, backward rows while every row after
+  /// them does (a row's factor is a function of its inputs and of its neighbour's factor
+  /// alone). So a walk's next QP, whose first samples repeat the previous QP's stages and
+  /// whose last ones are free, refactors only the rows between its first and last changed
+  /// stages and the junction.
   bool factor(int first = 0);
   /// The same into a second factor kept apart, for stages that fix no ZMP component (the
   /// first EQP of a solve with no working set): that factor depends on T, h and the weights
@@ -60,10 +70,14 @@ class BlockTridiagonalSchur {
   bool factor_unconstrained();
   /// The number of block rows the last factor call kept (for tests and benchmarks).
   int kept_rows() const { return kept_rows_; }
+  /// The junction row J of the factor in use (N - 1: the plain forward factor).
+  int junction() const { return junction_[bank_]; }
   /// Solves S x = b in place, b holding one 6-vector per block row (6 x N).
   void solve(Eigen::Ref<Matrix6X> b) const;
 
-  /// Dense S and L, assembled from the blocks (tests only: allocates).
+  /// Dense S and a factor F with F F^T = S, assembled from the blocks (tests only:
+  /// allocates). F = T D^(1/2) with T the unit twisted factor and D^(1/2) the Cholesky
+  /// factors of the pivots: the Cholesky factor L of S when the junction is row N - 1.
   Eigen::MatrixXd dense_matrix() const;
   Eigen::MatrixXd dense_factor() const;
   /// The blocks S_ii and S_{i+1,i} (eq. 5.5).
@@ -95,12 +109,23 @@ class BlockTridiagonalSchur {
     Pair kc[18], kr[18];
     double q_next[21];  ///< Q_{i+1} = G_{i+1} M_i^-1 G_{i+1}^T, upper triangle row by row
   };
-  bool factor_decoupled(int i);
-  bool factor_coupled(int i);
+  /// Forward row i into `row` (forward rows and the junction): M_i = S_ii - Q_i, less the
+  /// backward rows' R_i (r_next: row i + 1's q_next) at the junction; with_next: K_{i+1,i}
+  /// and Q_{i+1} too.
+  bool factor_decoupled(int i, DecoupledRow& row, const Pair* r_next, bool with_next);
+  bool factor_coupled(int i, CoupledRow& row, const Pair* r_next, bool with_next);
+  /// Backward row i (decoupled): P_i^-1 in m_inv, G_{i-1,i} = S_{i-1,i} P_i^-1 in k and
+  /// R_{i-1} in q_next (eq. 5.16-5.17); w unused. ill_conditioned: not stored (see
+  /// kBackwardConditioning in schur.cpp).
+  enum class BackwardRow { ok, not_positive, ill_conditioned };
+  BackwardRow factor_backward(int i);
   /// factor(first) into bank 0 (any stages) or bank 1 (decoupled stages only).
   bool factor_bank(int bank, int first);
-  /// Q_i of block row i - 1 as a full 6x6 (tests only).
+  /// The junction of the current stages (see the class comment).
+  int choose_junction() const;
+  /// Q_i of block row i - 1 and R_i of block row i + 1 as full 6x6 blocks (tests only).
   Matrix6 q_block(int i) const;
+  Matrix6 r_block(int i) const;
   /// The decoupled rows of the factor in use (bank_).
   DecoupledRow* rows() { return banks_[bank_].data(); }
   const DecoupledRow* rows() const { return banks_[bank_].data(); }
@@ -122,6 +147,17 @@ class BlockTridiagonalSchur {
   std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> inputs_[2];
   int factored_rows_[2] = {0, 0};
   int kept_rows_ = 0;
+  /// Per bank, the backward rows: row i (bottom_from_ <= i < bottom_n_) holds the factor of
+  /// the stages i - 1..N - 1 saved in bottom_inputs_ for a size N = bottom_n_.
+  std::vector<DecoupledRow, Eigen::aligned_allocator<DecoupledRow>> bottoms_[2];
+  std::vector<SchurStage, Eigen::aligned_allocator<SchurStage>> bottom_inputs_[2];
+  int bottom_from_[2] = {0, 0}, bottom_n_[2] = {0, 0};
+  /// Per bank, the junction row: its index (-1: none valid) and its pivot.
+  int junction_[2] = {-1, -1};
+  bool junction_coupled_[2] = {false, false};
+  DecoupledRow junction_rows_[2];
+  CoupledRow junction_coupled_rows_[2];
+  SchurStage junction_inputs_[2];
 };
 
 }  // namespace zmpc

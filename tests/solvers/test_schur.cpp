@@ -304,6 +304,13 @@ TEST(Schur, KeepsTheBackwardRowsAfterTheLastChange) {
     ASSERT_TRUE(fresh.factor());
     EXPECT_TRUE(s.dense_factor() == fresh.dense_factor()) << what;
     EXPECT_LT(relative_error(s.dense_factor(), twisted_reference(s)), 1e-9) << what;
+    Matrix6X b = Matrix6X::Random(6, kN), x = b;
+    s.solve(x);
+    const Eigen::Map<const Eigen::VectorXd> xv(x.data(), 6 * kN), bv(b.data(), 6 * kN);
+    const Eigen::MatrixXd dense = s.dense_matrix();
+    const Eigen::VectorXd x_ref = dense.llt().solve(bv);
+    EXPECT_LT((dense * xv - bv).norm() / bv.norm(),
+              std::max(1e-12, 2.0 * (dense * x_ref - bv).norm() / bv.norm())) << what;
   };
   couple(2);
   ASSERT_TRUE(s.factor());
@@ -318,6 +325,29 @@ TEST(Schur, KeepsTheBackwardRowsAfterTheLastChange) {
   EXPECT_EQ(s.junction(), 9);
   EXPECT_EQ(s.kept_rows(), 3 + 10) << "rows 0..2 and 10..19 (3..8 had no forward factor)";
   expect_fresh_bits("the junction moved");
+}
+
+// Backward rows are taken only where their pivots are well conditioned: on stages whose
+// minors cancel (short pendulum, long and uneven samples) the factor stays the forward one,
+// however early the last coupling stage.
+TEST(Schur, IllConditionedBackwardRowsLeaveTheForwardFactor) {
+  constexpr int kN = 30;
+  std::mt19937_64 rng(80);
+  BlockTridiagonalSchur s;
+  randomise(s, kN, rng, 0.0);
+  for (int i = 0; i < kN; ++i) s.stage(i).cos_theta = 1.0, s.stage(i).sin_theta = 0.0;
+  s.stage(2).cos_theta = std::cos(0.3), s.stage(2).sin_theta = std::sin(0.3);
+  s.stage(2).d_state(0) = 0.0;  // the only coupling stage
+  ASSERT_TRUE(s.factor());
+  EXPECT_EQ(s.junction(), kN - 1);
+  const Eigen::MatrixXd dense = s.dense_matrix();
+  const Eigen::LLT<Eigen::MatrixXd> llt(dense);
+  const Eigen::MatrixXd l_ref = llt.matrixL();
+  EXPECT_LT(relative_error(s.dense_factor(), l_ref), 1e-9);
+  // The same stages with walking sample lengths and heights take the backward rows.
+  for (int i = 0; i < kN; ++i) s.stage(i).dynamics = SampleDynamics::make(0.02, 0.08, 0.08);
+  ASSERT_TRUE(s.factor());
+  EXPECT_EQ(s.junction(), 3);
 }
 
 // The unconstrained factor (every ZMP free: decoupled rows whatever the rotation) is kept

@@ -620,6 +620,35 @@ bool BlockTridiagonalSchur::factor_bank(int bank, int first) {
   return true;
 }
 
+namespace {
+// A 3-vector of each axis in a decoupled sweep: entry r of the x and the y axis in lane 0, 1.
+struct Triple {
+  Pair e0, e1, e2;
+};
+ZMPC_INLINE Triple load_triple(const double* b) {
+  return {load_pair(b, 0), load_pair(b, 1), load_pair(b, 2)};
+}
+ZMPC_INLINE void store_triple(double* b, const Triple& t) {
+  store_pair(b, 0, t.e0), store_pair(b, 1, t.e1), store_pair(b, 2, t.e2);
+}
+// K u and K^T u for the 3x3 K of each axis, row major (K_{i+1,i} or G_{i-1,i}).
+ZMPC_INLINE Triple product(const Pair* k, const Triple& u) {
+  return {k[0] * u.e0 + k[1] * u.e1 + k[2] * u.e2, k[3] * u.e0 + k[4] * u.e1 + k[5] * u.e2,
+          k[6] * u.e0 + k[7] * u.e1 + k[8] * u.e2};
+}
+ZMPC_INLINE Triple product_transposed(const Pair* k, const Triple& u) {
+  return {k[0] * u.e0 + k[3] * u.e1 + k[6] * u.e2, k[1] * u.e0 + k[4] * u.e1 + k[7] * u.e2,
+          k[2] * u.e0 + k[5] * u.e1 + k[8] * u.e2};
+}
+ZMPC_INLINE void subtract(Triple& v, const Triple& u) { v.e0 -= u.e0, v.e1 -= u.e1, v.e2 -= u.e2; }
+// b = M^-1 y with M^-1 by its upper triangle (M_i^-1 or P_i^-1).
+ZMPC_INLINE void store_inverse_product(double* b, const Pair* mi, const Triple& y) {
+  store_pair(b, 0, mi[0] * y.e0 + mi[1] * y.e1 + mi[2] * y.e2);
+  store_pair(b, 1, mi[1] * y.e0 + mi[3] * y.e1 + mi[4] * y.e2);
+  store_pair(b, 2, mi[2] * y.e0 + mi[4] * y.e1 + mi[5] * y.e2);
+}
+}  // namespace
+
 // S x = b by the twisted factor (eq. 5.15, 5.19): forward over the rows before the junction
 // (K z = b, w = M^-1 z), backward over those after it (y = b - G y', v = P^-1 y), the
 // junction's x from both, then outwards x = w - K^T x' and x = v - G^T x'. On the decoupled
@@ -630,21 +659,13 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   const bool junction_couples = junction_coupled_[bank_];
   const int c = std::min(bank_ == 0 && first_coupled_ < n_ ? first_coupled_ : n_, j);
   const DecoupledRow* bottom = bottoms_[bank_].data();
-  Pair z0 = Pair::Zero(), z1 = Pair::Zero(), z2 = Pair::Zero();  // z of the previous row
+  Triple z{Pair::Zero(), Pair::Zero(), Pair::Zero()};  // z of the previous row
   for (int i = 0; i < c; ++i) {  // forward over the decoupled rows
     double* bi = b.col(i).data();
-    Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
-    if (i > 0) {
-      const Pair* k = rows()[i - 1].k;
-      y0 -= k[0] * z0 + k[1] * z1 + k[2] * z2;
-      y1 -= k[3] * z0 + k[4] * z1 + k[5] * z2;
-      y2 -= k[6] * z0 + k[7] * z1 + k[8] * z2;
-    }
-    z0 = y0, z1 = y1, z2 = y2;
-    const Pair* mi = rows()[i].m_inv;
-    store_pair(bi, 0, mi[0] * y0 + mi[1] * y1 + mi[2] * y2);
-    store_pair(bi, 1, mi[1] * y0 + mi[3] * y1 + mi[4] * y2);
-    store_pair(bi, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
+    Triple y = load_triple(bi);
+    if (i > 0) subtract(y, product(rows()[i - 1].k, z));
+    z = y;
+    store_inverse_product(bi, rows()[i].m_inv, y);
   }
   // The coupled rows (and a coupled junction) by pairs of entries (0 1, 2 3, 4 5): b's
   // columns are contiguous. extra: the backward rows' term at the junction, by pairs.
@@ -652,74 +673,53 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   auto coupled_forward = [&](int i, const CoupledRow& row, const Pair* extra) {
     const std::size_t ui = static_cast<std::size_t>(i);
     double* bi = b.col(i).data();
-    Pair z[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
+    Pair zi[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
     if (extra)
-      for (int p = 0; p < 3; ++p) z[p] -= extra[p];
+      for (int p = 0; p < 3; ++p) zi[p] -= extra[p];
     if (i > 0 && i == c) {  // K_{c,c-1} of the last decoupled row, per axis
-      const Pair* k = rows()[ui - 1].k;
-      const Pair y0 = k[0] * z0 + k[1] * z1 + k[2] * z2;
-      const Pair y1 = k[3] * z0 + k[4] * z1 + k[5] * z2;
-      const Pair y2 = k[6] * z0 + k[7] * z1 + k[8] * z2;
-      z[0] -= Pair(y0(0), y1(0)), z[1] -= Pair(y2(0), y0(1)), z[2] -= Pair(y1(1), y2(1));
+      const Triple y = product(rows()[ui - 1].k, z);
+      zi[0] -= Pair(y.e0(0), y.e1(0)), zi[1] -= Pair(y.e2(0), y.e0(1));
+      zi[2] -= Pair(y.e1(1), y.e2(1));
     } else if (i > 0) {  // the critical path: one 6x6 product
       const Pair* k = coupled_rows_[ui - 1].kc;
       ZMPC_UNROLL
       for (int q = 0; q < 6; ++q) {
         const double zq = lane(zp, q);
         ZMPC_UNROLL
-        for (int p = 0; p < 3; ++p) z[p] -= k[3 * q + p] * zq;
+        for (int p = 0; p < 3; ++p) zi[p] -= k[3 * q + p] * zq;
       }
     }
     ZMPC_UNROLL
-    for (int p = 0; p < 3; ++p) zp[p] = z[p];
+    for (int p = 0; p < 3; ++p) zp[p] = zi[p];
     Pair wi[3];  // off the critical path
-    apply_m_inv(row.ll, row.lt, row.rd, z, wi);
+    apply_m_inv(row.ll, row.lt, row.rd, zi, wi);
     ZMPC_UNROLL
     for (int p = 0; p < 3; ++p) bi[2 * p] = wi[p](0), bi[2 * p + 1] = wi[p](1);
   };
   for (int i = c; i < j; ++i)  // forward over the coupled rows: K z = b, w = M^-1 z
     coupled_forward(i, coupled_rows_[static_cast<std::size_t>(i)], nullptr);
   // Backward over the rows after the junction: y_i = b_i - G_{i,i+1} y_{i+1}, v_i = P_i^-1 y_i.
-  Pair g0 = Pair::Zero(), g1 = Pair::Zero(), g2 = Pair::Zero();  // y of the next row
+  Triple g{Pair::Zero(), Pair::Zero(), Pair::Zero()};  // y of the next row
   for (int i = n_ - 1; i > j; --i) {
     double* bi = b.col(i).data();
-    Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
-    if (i + 1 < n_) {
-      const Pair* k = bottom[i + 1].k;
-      y0 -= k[0] * g0 + k[1] * g1 + k[2] * g2;
-      y1 -= k[3] * g0 + k[4] * g1 + k[5] * g2;
-      y2 -= k[6] * g0 + k[7] * g1 + k[8] * g2;
-    }
-    g0 = y0, g1 = y1, g2 = y2;
-    const Pair* mi = bottom[i].m_inv;
-    store_pair(bi, 0, mi[0] * y0 + mi[1] * y1 + mi[2] * y2);
-    store_pair(bi, 1, mi[1] * y0 + mi[3] * y1 + mi[4] * y2);
-    store_pair(bi, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
+    Triple y = load_triple(bi);
+    if (i + 1 < n_) subtract(y, product(bottom[i + 1].k, g));
+    g = y;
+    store_inverse_product(bi, bottom[i].m_inv, y);
   }
   // The junction: z_J = b_J - K_{J,J-1} z_{J-1} - G_{J,J+1} y_{J+1}, x_J = M_J^-1 z_J.
-  Pair e0 = Pair::Zero(), e1 = Pair::Zero(), e2 = Pair::Zero();  // G_{J,J+1} y_{J+1}
-  if (j + 1 < n_) {
-    const Pair* k = bottom[j + 1].k;
-    e0 = k[0] * g0 + k[1] * g1 + k[2] * g2;
-    e1 = k[3] * g0 + k[4] * g1 + k[5] * g2;
-    e2 = k[6] * g0 + k[7] * g1 + k[8] * g2;
-  }
+  Triple e{Pair::Zero(), Pair::Zero(), Pair::Zero()};  // G_{J,J+1} y_{J+1}
+  if (j + 1 < n_) e = product(bottom[j + 1].k, g);
   double* bj = b.col(j).data();
   if (junction_couples) {
-    const Pair extra[3] = {Pair(e0(0), e1(0)), Pair(e2(0), e0(1)), Pair(e1(1), e2(1))};
+    const Pair extra[3] = {Pair(e.e0(0), e.e1(0)), Pair(e.e2(0), e.e0(1)),
+                           Pair(e.e1(1), e.e2(1))};
     coupled_forward(j, junction_coupled_rows_[bank_], extra);
   } else {  // the rows before are decoupled too
-    Pair y0 = load_pair(bj, 0) - e0, y1 = load_pair(bj, 1) - e1, y2 = load_pair(bj, 2) - e2;
-    if (j > 0) {
-      const Pair* k = rows()[j - 1].k;
-      y0 -= k[0] * z0 + k[1] * z1 + k[2] * z2;
-      y1 -= k[3] * z0 + k[4] * z1 + k[5] * z2;
-      y2 -= k[6] * z0 + k[7] * z1 + k[8] * z2;
-    }
-    const Pair* mi = junction_rows_[bank_].m_inv;
-    store_pair(bj, 0, mi[0] * y0 + mi[1] * y1 + mi[2] * y2);
-    store_pair(bj, 1, mi[1] * y0 + mi[3] * y1 + mi[4] * y2);
-    store_pair(bj, 2, mi[2] * y0 + mi[4] * y1 + mi[5] * y2);
+    Triple y = load_triple(bj);
+    subtract(y, e);
+    if (j > 0) subtract(y, product(rows()[j - 1].k, z));
+    store_inverse_product(bj, junction_rows_[bank_].m_inv, y);
   }
   // Backward over the coupled rows before the junction: x = w - K^T x'.
   Pair xn[3] = {Pair(bj[0], bj[1]), Pair(bj[2], bj[3]), Pair(bj[4], bj[5])};  // x of the next
@@ -736,32 +736,24 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
     ZMPC_UNROLL
     for (int p = 0; p < 3; ++p) bi[2 * p] = x[p](0), bi[2 * p + 1] = x[p](1), xn[p] = x[p];
   }
-  Pair x0 = Pair::Zero(), x1 = Pair::Zero(), x2 = Pair::Zero();  // x of the next row
-  if (c > 0) {  // row c (coupled, or the junction) is final
-    const double* bn = b.col(c).data();
-    x0 = load_pair(bn, 0), x1 = load_pair(bn, 1), x2 = load_pair(bn, 2);
-  }
-  for (int i = c - 1; i >= 0; --i) {  // backward over the decoupled rows: x = w - K^T x'
+  // Outwards over the decoupled rows: x = w - K^T x' before the junction (row c, coupled or
+  // the junction, is final), x = v - G^T x' after it.
+  Triple x{Pair::Zero(), Pair::Zero(), Pair::Zero()};  // x of the neighbour towards J
+  if (c > 0) x = load_triple(b.col(c).data());
+  for (int i = c - 1; i >= 0; --i) {
     double* bi = b.col(i).data();
-    Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
-    const Pair* k = rows()[i].k;
-    y0 -= k[0] * x0 + k[3] * x1 + k[6] * x2;
-    y1 -= k[1] * x0 + k[4] * x1 + k[7] * x2;
-    y2 -= k[2] * x0 + k[5] * x1 + k[8] * x2;
-    store_pair(bi, 0, y0), store_pair(bi, 1, y1), store_pair(bi, 2, y2);
-    x0 = y0, x1 = y1, x2 = y2;
+    Triple y = load_triple(bi);
+    subtract(y, product_transposed(rows()[i].k, x));
+    store_triple(bi, y);
+    x = y;
   }
-  // Forward over the rows after the junction: x_i = v_i - G_{i-1,i}^T x_{i-1}.
-  x0 = load_pair(bj, 0), x1 = load_pair(bj, 1), x2 = load_pair(bj, 2);
+  x = load_triple(bj);
   for (int i = j + 1; i < n_; ++i) {
     double* bi = b.col(i).data();
-    Pair y0 = load_pair(bi, 0), y1 = load_pair(bi, 1), y2 = load_pair(bi, 2);
-    const Pair* k = bottom[i].k;
-    y0 -= k[0] * x0 + k[3] * x1 + k[6] * x2;
-    y1 -= k[1] * x0 + k[4] * x1 + k[7] * x2;
-    y2 -= k[2] * x0 + k[5] * x1 + k[8] * x2;
-    store_pair(bi, 0, y0), store_pair(bi, 1, y1), store_pair(bi, 2, y2);
-    x0 = y0, x1 = y1, x2 = y2;
+    Triple y = load_triple(bi);
+    subtract(y, product_transposed(bottom[i].k, x));
+    store_triple(bi, y);
+    x = y;
   }
 }
 

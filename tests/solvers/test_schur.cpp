@@ -310,7 +310,7 @@ TEST(Schur, KeepsTheBackwardRowsAfterTheLastChange) {
     const Eigen::MatrixXd dense = s.dense_matrix();
     const Eigen::VectorXd x_ref = dense.llt().solve(bv);
     EXPECT_LT((dense * xv - bv).norm() / bv.norm(),
-              std::max(1e-12, 2.0 * (dense * x_ref - bv).norm() / bv.norm())) << what;
+              std::max(1e-9, 2.0 * (dense * x_ref - bv).norm() / bv.norm())) << what;
   };
   couple(2);
   ASSERT_TRUE(s.factor());

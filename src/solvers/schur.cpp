@@ -757,22 +757,27 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   }
 }
 
-Matrix6 BlockTridiagonalSchur::q_block(int i) const {
+namespace {
+// The block-diagonal 6x6 of a decoupled row's symmetric pair (upper triangle per axis).
+Matrix6 decoupled_block(const Eigen::Array2d* p) {
   Matrix6 q = Matrix6::Zero();
-  if (i == 0 || i > junction_[bank_]) return q;  // after the junction: R_i instead
-  const std::size_t up_row = static_cast<std::size_t>(i - 1);
-  if (coupled(i - 1)) {
-    for (int r = 0; r < 6; ++r)
-      for (int c = r; c < 6; ++c) q(r, c) = q(c, r) = coupled_rows_[up_row].q_next[up(r, c)];
-    return q;
-  }
-  const Pair* p = rows()[up_row].q_next;
   for (int ax = 0; ax < 2; ++ax) {
     const int o = 3 * ax;
     const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) q(o + r, o + c) = p[idx[r][c]](ax);
   }
+  return q;
+}
+}  // namespace
+
+Matrix6 BlockTridiagonalSchur::q_block(int i) const {
+  Matrix6 q = Matrix6::Zero();
+  if (i == 0 || i > junction_[bank_]) return q;  // after the junction: R_i instead
+  const std::size_t up_row = static_cast<std::size_t>(i - 1);
+  if (!coupled(i - 1)) return decoupled_block(rows()[up_row].q_next);
+  for (int r = 0; r < 6; ++r)
+    for (int c = r; c < 6; ++c) q(r, c) = q(c, r) = coupled_rows_[up_row].q_next[up(r, c)];
   return q;
 }
 
@@ -789,16 +794,8 @@ Eigen::MatrixXd BlockTridiagonalSchur::dense_matrix() const {
 }
 
 Matrix6 BlockTridiagonalSchur::r_block(int i) const {
-  Matrix6 q = Matrix6::Zero();
-  if (i + 1 >= n_ || i < junction_[bank_]) return q;
-  const Pair* p = bottoms_[bank_][static_cast<std::size_t>(i) + 1].q_next;
-  for (int ax = 0; ax < 2; ++ax) {
-    const int o = 3 * ax;
-    const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) q(o + r, o + c) = p[idx[r][c]](ax);
-  }
-  return q;
+  if (i + 1 >= n_ || i < junction_[bank_]) return Matrix6::Zero();
+  return decoupled_block(bottoms_[bank_][static_cast<std::size_t>(i) + 1].q_next);
 }
 
 Eigen::MatrixXd BlockTridiagonalSchur::dense_factor() const {

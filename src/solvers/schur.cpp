@@ -159,8 +159,6 @@ bool cholesky_inverse(const Pair& m00, const Pair& m01, const Pair& m02, const P
   return true;
 }
 
-}  // namespace
-
 // S_ii - Q (eq. 5.5: S_ii = W_{i+1} + du B B^T + A_i W_i A_i^T), upper triangle, of a
 // decoupled row, both axes at once; prev: W_i (stage i - 1's rotated weights), null for
 // i = 0; q: the upper triangle of Q_i or R_i, or null.
@@ -222,6 +220,8 @@ ZMPC_INLINE bool DecoupledPivot::invert(Pair* j, Pair& r, Pair* conditioning) co
   j[0] = j00, j[1] = j01, j[2] = j02, j[3] = j11, j[4] = j12, j[5] = j22;
   return true;
 }
+
+}  // namespace
 
 // A decoupled forward row, both axes at once (eq. 5.5-5.6 in the form S = K M K^T):
 // M_i = S_ii - Q_i with Q_i = K_{i,i-1} M_{i-1} K_{i,i-1}^T (from row i-1), M_i^-1 by its

@@ -507,11 +507,14 @@ bool BlockTridiagonalSchur::factor(int first) {
 bool BlockTridiagonalSchur::factor_unconstrained() { return factor_bank(1, 0); }
 
 int BlockTridiagonalSchur::choose_junction() const {
-  // Right after the last stage that couples x and y, so that the coupled rows end there and
-  // the backward rows read decoupled stages only; N - 1 (the forward factor) if none does.
+  // Right after the last stage that fixes a ZMP component (those that couple x and y are
+  // among them), so that the coupled rows end there and the backward rows read free stages
+  // only, which on a walk repeat from one QP to the next; N - 1 (the forward factor) if none.
   for (int i = n_ - 1; i >= 0; --i) {
     const SchurStage& st = stages_[static_cast<std::size_t>(i)];
-    if (st.sin_theta != 0.0 && rotated(st).zxy != 0.0) return std::min(i + 1, n_ - 1);
+    if (st.d_state(0) == 0.0 || st.d_state(3) == 0.0 ||
+        (st.sin_theta != 0.0 && rotated(st).zxy != 0.0))
+      return std::min(i + 1, n_ - 1);
   }
   return n_ - 1;
 }

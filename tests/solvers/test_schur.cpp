@@ -278,10 +278,10 @@ TEST(Schur, DoesNotKeepARowThatFailed) {
   }
 }
 
-// Walking stages whose only x-y coupling is at stage 2, then also at stage 8 (a rotated
-// support with one ZMP component fixed): the junction is the row after the last one, and a
-// change keeps the forward rows before it and the backward rows from two after it.
-TEST(Schur, KeepsTheBackwardRowsAfterTheLastChange) {
+// Walking stages whose only fixed ZMP component is at stage 2, then also at stage 8, on a
+// rotated support (x and y coupled there) or not: the junction is the row after the last
+// one, and a change keeps the forward rows before it and the backward rows from two after it.
+void expect_backward_rows_kept(bool rotated) {
   constexpr int kN = 20;
   BlockTridiagonalSchur s;
   s.reserve(kN);
@@ -292,11 +292,12 @@ TEST(Schur, KeepsTheBackwardRowsAfterTheLastChange) {
     st.d_state << 1 / 2000.0, 1 / 150.0, 1 / 0.02, 1 / 2000.0, 1 / 150.0, 1 / 0.02;
     st.d_jerk.setConstant(1.0);
   }
-  const auto couple = [&s](int i) {
-    s.stage(i).cos_theta = std::cos(0.3), s.stage(i).sin_theta = std::sin(0.3);
+  const auto fix = [&s, rotated](int i) {
+    if (rotated) s.stage(i).cos_theta = std::cos(0.3), s.stage(i).sin_theta = std::sin(0.3);
     s.stage(i).d_state(0) = 0.0;
   };
-  const auto expect_fresh_bits = [&s](const std::string& what) {
+  const auto expect_fresh_bits = [&s, rotated](std::string what) {
+    if (rotated) what += " (rotated)";
     BlockTridiagonalSchur fresh;
     fresh.reserve(kN);
     fresh.set_size(kN);
@@ -312,7 +313,7 @@ TEST(Schur, KeepsTheBackwardRowsAfterTheLastChange) {
     EXPECT_LT((dense * xv - bv).norm() / bv.norm(),
               std::max(1e-9, 2.0 * (dense * x_ref - bv).norm() / bv.norm())) << what;
   };
-  couple(2);
+  fix(2);
   ASSERT_TRUE(s.factor());
   ASSERT_EQ(s.junction(), 3);
   s.stage(10).d_jerk *= 1.5;  // rows 10 and 11 read stage 10
@@ -320,11 +321,15 @@ TEST(Schur, KeepsTheBackwardRowsAfterTheLastChange) {
   EXPECT_EQ(s.junction(), 3);
   EXPECT_EQ(s.kept_rows(), 3 + 8) << "rows 0..2 and 12..19";
   expect_fresh_bits("a change after the junction");
-  couple(8);
+  fix(8);
   ASSERT_TRUE(s.factor(8));
   EXPECT_EQ(s.junction(), 9);
   EXPECT_EQ(s.kept_rows(), 3 + 10) << "rows 0..2 and 10..19 (3..8 had no forward factor)";
   expect_fresh_bits("the junction moved");
+}
+TEST(Schur, KeepsTheBackwardRowsAfterTheLastChange) {
+  expect_backward_rows_kept(true);
+  expect_backward_rows_kept(false);
 }
 
 // Backward rows are taken only where their pivots are well conditioned: on stages whose

@@ -12,9 +12,10 @@
 // The factor is twisted (eq. 5.16-5.19, docs/formulation.md Sec. 5.7): block rows before a
 // junction row J are factored forward from row 0 as above, rows after it backward from row
 // N-1 (P_i = S_ii - R_i with R_{i-1} = S_{i-1,i} P_i^-1 S_{i,i-1}, decoupled), and row J takes
-// both, M_J = S_JJ - Q_J - R_J. J is the row after the last stage that couples x and y, so
-// that the coupled rows end there instead of at N-1; N-1 (the forward factor) when no stage
-// couples or a backward pivot is ill-conditioned. J is a function of the stages alone, and so
+// both, M_J = S_JJ - Q_J - R_J. J is the row after the last stage that fixes a ZMP component
+// or couples x and y: the coupled rows end there instead of at N-1, and the backward rows read
+// free stages, which a walk's next QP repeats; N-1 (the forward factor) when no stage fixes or
+// couples, or a backward pivot is ill-conditioned. J is a function of the stages alone, and so
 // is every row's factor; a change at stage j refactors the rows between j and J.
 //
 // Block row i = 0..N-1 is the dynamics from sample i to i+1. Stage i holds what enters

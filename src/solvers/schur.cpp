@@ -159,6 +159,10 @@ bool cholesky_inverse(const Pair& m00, const Pair& m01, const Pair& m02, const P
   return true;
 }
 
+// A zero Q (at namespace scope: a function-local static pays a guard check on every row).
+const Pair kZeroBlock[6] = {Pair::Zero(), Pair::Zero(), Pair::Zero(),
+                            Pair::Zero(), Pair::Zero(), Pair::Zero()};
+
 // S_ii - Q (eq. 5.5: S_ii = W_{i+1} + du B B^T + A_i W_i A_i^T), upper triangle, of a
 // decoupled row, both axes at once; prev: W_i (stage i - 1's rotated weights), null for
 // i = 0; q: the upper triangle of Q_i or R_i, or null.
@@ -170,9 +174,7 @@ struct DecoupledPivot {
     m00 = p + du * (b1 * b1), m01 = du * (b1 * b2), m02 = du * (b1 * T);
     m11 = v + du * (b2 * b2), m12 = du * (b2 * T), m22 = a + du * (T * T);
     if (prev) {
-      static const Pair kZero[6] = {Pair::Zero(), Pair::Zero(), Pair::Zero(),
-                                    Pair::Zero(), Pair::Zero(), Pair::Zero()};
-      const Pair* z = q ? q : kZero;  // x - 0 is x: the same bits as without the term
+      const Pair* z = q ? q : kZeroBlock;  // x - 0 is x: the same bits as without the term
       const Pair &pp = prev[0], &pv = prev[1], &pa = prev[2];
       m00 += pp + (T * T) * pv + (a13 * a13) * pa - z[0];
       m01 += T * pv + (a13 * T) * pa - z[1], m02 += a13 * pa - z[2];

@@ -18,11 +18,11 @@ using zmpc::test::slurp;
 
 CliRun zmpc(const std::string& args, const std::string& tag) {
   return zmpc::test::run_shell("'" + std::string(ZMPC_CLI) + "' " + args,
-                               fs::path(::testing::TempDir()) / ("zmpc_bench_cli_" + tag));
+                               zmpc::test::temp_path("zmpc_bench_cli_" + tag));
 }
 
 TEST(BenchCli, QuickRunFinishesWithEveryOutput) {
-  const fs::path out = fs::path(::testing::TempDir()) / "zmpc_bench_quick";
+  const fs::path out = zmpc::test::temp_path("zmpc_bench_quick");
   fs::remove_all(out);
   const CliRun r = zmpc("bench --quick --out '" + out.string() + "' --plot-script '" +
                             ZMPC_BENCH_PLOT_SCRIPT + "'",
@@ -48,7 +48,7 @@ TEST(BenchCli, QuickRunFinishesWithEveryOutput) {
 }
 
 TEST(BenchCli, BadOptionsExitTwo) {
-  const fs::path out = fs::path(::testing::TempDir()) / "zmpc_bench_bad";
+  const fs::path out = zmpc::test::temp_path("zmpc_bench_bad");
   for (const char* args : {"--repeat 0", "--solvers nope", "--sizes 25,10", "--sizes 1"}) {
     const CliRun r = zmpc(std::string("bench --quick --no-plots -q --out '") + out.string() +
                               "' " + args,

@@ -14,6 +14,7 @@
 
 #include "zmpc/bench/report.hpp"
 #include "zmpc/bench/runner.hpp"
+#include "cli_run.hpp"
 
 namespace zmpc::bench {
 namespace {
@@ -128,7 +129,7 @@ TEST(BenchJson, TableAndFile) {
   const std::string table = bench_table(small_run());
   for (const char* s : {"The paper's walk", "Scaling", "Sec. IV", "as-hot", "dense", "load average"})
     EXPECT_NE(table.find(s), std::string::npos) << s;
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "zmpc_bench_json";
+  const std::filesystem::path dir = zmpc::test::temp_path("zmpc_bench_json");
   std::filesystem::remove_all(dir);
   const std::string path = write_bench_json(small_run(), dir.string());
   EXPECT_FALSE(std::filesystem::exists(dir / "bench.json.partial"));
@@ -141,7 +142,7 @@ TEST(BenchJson, TableAndFile) {
 // outputs): a FIFO, a symlink or a directory of the same name stays as it is.
 TEST(BenchJson, OutputsThatAreNotRegularFilesAreRefused) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::path(::testing::TempDir()) / "zmpc_bench_outputs";
+  const fs::path dir = zmpc::test::temp_path("zmpc_bench_outputs");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const auto message = [&](const std::string& out) {

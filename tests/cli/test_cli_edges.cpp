@@ -27,7 +27,7 @@ using zmpc::test::slurp;
 using zmpc::test::valid_utf8;
 
 fs::path scratch(const std::string& tag) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("zmpc_cli_edges_" + tag);
+  const fs::path dir = zmpc::test::temp_path("zmpc_cli_edges_" + tag);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -15,6 +15,12 @@ std::string slurp(const std::filesystem::path& path) {
   return s.str();
 }
 
+std::filesystem::path temp_path(const std::string& name) {
+  const std::filesystem::path dir(ZMPC_TEST_TMP);
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
 CliRun run_shell(const std::string& command, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   const std::string cmd = "{ " + command + "; } > '" + (dir / "stdout").string() + "' 2> '" +

@@ -16,6 +16,7 @@
 #include "zmpc/walking/report.hpp"
 #include "zmpc/walking/scenario.hpp"
 #include "zmpc/walking/simulation.hpp"
+#include "cli_run.hpp"
 
 namespace zmpc::walking {
 namespace {
@@ -48,7 +49,7 @@ struct Walk {
 };
 
 Walk walk(const Scenario& scenario, const std::string& tag) {
-  const std::string dir = ::testing::TempDir() + "zmpc_walk_" + tag;
+  const std::string dir = zmpc::test::temp_path("zmpc_walk_" + tag).string();
   Walk w;
   w.scenario = scenario;
   w.summary = write_walk(scenario, dir);

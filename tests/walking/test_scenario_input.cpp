@@ -161,7 +161,7 @@ TEST(ScenarioInput, MessagesAreValidUtf8) {
 class ScratchDir : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / "zmpc_scenario_input";
+    dir_ = zmpc::test::temp_path("zmpc_scenario_input");
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

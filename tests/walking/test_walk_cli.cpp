@@ -21,17 +21,17 @@ using zmpc::test::slurp;
 
 CliRun zmpc(const std::string& args, const std::string& tag) {
   return zmpc::test::run_shell("'" + std::string(ZMPC_CLI) + "' " + args,
-                               fs::path(::testing::TempDir()) / ("zmpc_cli_" + tag));
+                               zmpc::test::temp_path("zmpc_cli_" + tag));
 }
 
 fs::path fresh_dir(const std::string& tag) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("zmpc_walk_cli_" + tag);
+  const fs::path dir = zmpc::test::temp_path("zmpc_walk_cli_" + tag);
   fs::remove_all(dir);
   return dir;
 }
 
 fs::path write_file(const std::string& name, const std::string& text) {
-  const fs::path p = fs::path(::testing::TempDir()) / name;
+  const fs::path p = zmpc::test::temp_path(name);
   std::ofstream(p) << text;
   return p;
 }

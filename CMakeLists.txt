@@ -16,6 +16,7 @@ option(ZMPC_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" OFF)
 option(ZMPC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(ZMPC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ZMPC_BUILD_PYTHON "Build the Python bindings (python/) when Python and pybind11 are found" ON)
+option(ZMPC_NATIVE_ARCH "Compile for the building machine's CPU (-march=native): faster, not portable" OFF)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -6,6 +6,13 @@ target_include_directories(zmpc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/i
 target_link_libraries(zmpc PUBLIC Eigen3::Eigen PRIVATE zmpc_warnings
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:yaml-cpp>)
 install(TARGETS zmpc_warnings EXPORT zmpcTargets)
+if(ZMPC_NATIVE_ARCH AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # Public: Eigen's fixed-size members (in the public headers) take the instruction set's
+  # alignment, so every translation unit that includes them must be compiled the same way.
+  # No fused multiply-adds: the operations of the portable build, rounded alike (tests
+  # compare the bits of results computed along two paths).
+  target_compile_options(zmpc PUBLIC -march=native -ffp-contract=off)
+endif()
 
 add_subdirectory(model)
 add_subdirectory(solvers)

@@ -19,8 +19,25 @@ inline Pair pair(const double* v) { return Pair(v[0], v[1]); }
 inline double max_of(const Pair& v) { return std::max(v(0), v(1)); }
 // max(max(acc, v_x), v_y): the per-axis fold, in the same order (NaN is dropped the same way).
 inline double fold_max(double acc, const Pair& v) { return std::max(std::max(acc, v(0)), v(1)); }
-// |v|^2 of a pair, x then y (the operations of a per-axis squared norm).
-inline double squared(const Pair& v) { return v(0) * v(0) + v(1) * v(1); }
+
+// The objective's weights of eq. (2.1) halved, two to a pair: (jerk, zmp), (velocity, acc.).
+struct HalfWeights {
+  Pair jerk_zmp, velocity_acceleration;
+  explicit HalfWeights(const Weights& w)
+      : jerk_zmp(0.5 * w.jerk, 0.5 * w.zmp),
+        velocity_acceleration(0.5 * w.velocity, 0.5 * w.acceleration) {}
+};
+// f + the terms of sample k of eq. (2.1), added one by one: (w_jerk/2) |u|^2, (w_zmp/2) |e|^2
+// (e = z - zref - shift), then those of the velocity and acceleration; each |v|^2 = v_x v_x
+// + v_y v_y. The four squared norms are summed two at a time (the lanes: the same bits).
+inline double objective_terms(double f, const HalfWeights& c, const Pair& u, const Pair& e,
+                              const double* x) {
+  const Pair ue_x(u(0), e(0)), ue_y(u(1), e(1));
+  const Pair va_x = Eigen::Map<const Pair>(x + 1), va_y = Eigen::Map<const Pair>(x + 4);
+  const Pair a = c.jerk_zmp * (ue_x * ue_x + ue_y * ue_y);
+  const Pair b = c.velocity_acceleration * (va_x * va_x + va_y * va_y);
+  return f + a(0) + a(1) + b(0) + b(1);
+}
 // max(a, max(b, c)) per lane, as std::max (Eigen's max keeps its NaN behaviour).
 inline Pair max3(const Pair& a, const Pair& b, const Pair& c) { return a.max(b.max(c)); }
 
@@ -30,6 +47,13 @@ inline bool same_bits(double a, double b) {
   std::memcpy(&x, &a, sizeof x);
   std::memcpy(&y, &b, sizeof y);
   return x == y;
+}
+// v[0] or v[1] is not +-0 (NaN included): what `v[a] != 0.0` tests, both at once.
+inline bool any_nonzero(const double* v) {
+  std::uint64_t x, y;
+  std::memcpy(&x, v, sizeof x);
+  std::memcpy(&y, v + 1, sizeof y);
+  return ((x | y) << 1) != 0;
 }
 
 // One interval's coefficients of eq. (1.3), each in both lanes.
@@ -43,31 +67,34 @@ struct PairDynamics {
 
 // p.dynamics(k) for k = 0, 1, 2, ... in order, made again only when (T, h, h_next) differ
 // from the previous interval's: walks hold them over runs of samples (the same bits either
-// way). Two slots: the result of at(k - 1) stays valid while at(k) is in use.
+// way). Called for k = 1, 2, ... in order. Two slots: at(k - 1) stays valid while at(k) is
+// in use.
 class DynamicsRun {
  public:
   explicit DynamicsRun(const Problem& p)
-      : p_(p), T_(p.preview[0].T), h_(p.initial.h), h_next_(p.preview[0].h) {
+      : p_(p), h_held_(same_bits(p.preview[0].h, p.initial.h)) {
     slot_[0] = PairDynamics(p.dynamics(0));
   }
+  DynamicsRun(const DynamicsRun&) = delete;  // current_ points into slot_
   const PairDynamics& first() const { return slot_[0]; }
   const PairDynamics& at(int k) {
-    const double T = p_.preview[static_cast<std::size_t>(k)].T;
-    const double h = p_.preview[static_cast<std::size_t>(k - 1)].h;
-    const double h_next = p_.preview[static_cast<std::size_t>(k)].h;
-    if (!(same_bits(T, T_) & same_bits(h, h_) & same_bits(h_next, h_next_))) {
-      T_ = T, h_ = h, h_next_ = h_next;
-      current_ ^= 1;
-      slot_[current_] = PairDynamics(SampleDynamics::make(T, h, h_next));
+    const PreviewSample& q = p_.preview[static_cast<std::size_t>(k)];
+    const PreviewSample& prev = p_.preview[static_cast<std::size_t>(k - 1)];
+    // (T_k, h_{k-1}, h_k) against (T_{k-1}, h_{k-2}, h_{k-1}): h_held_ is h_{k-1} = h_{k-2}.
+    const bool h_held = same_bits(q.h, prev.h);
+    if (!(same_bits(q.T, prev.T) & h_held & h_held_)) {
+      current_ = current_ == slot_ ? slot_ + 1 : slot_;
+      *current_ = PairDynamics(SampleDynamics::make(q.T, prev.h, q.h));
     }
-    return slot_[current_];
+    h_held_ = h_held;
+    return *current_;
   }
 
  private:
   const Problem& p_;
-  double T_, h_, h_next_;
-  int current_ = 0;
+  bool h_held_;
   PairDynamics slot_[2];
+  PairDynamics* current_ = slot_;
 };
 
 // R(theta_k) in both lanes, cos and sin computed again only when theta changes (walks hold
@@ -158,8 +185,9 @@ double input_stationarity_scale(const Weights& w, const double* u, const double*
 // The figures of samples 1..N (N >= 1) into r, every residual summed into probe. Scalar code
 // per axis, both axes in the two lanes of a Pair (this runs inside every solve as the solvers'
 // self-check). Scales are >= 1, so they are computed only where the ratio could be a new
-// maximum. The maxima of |d|, |st| and |su| skip the 0 of the per-axis fold: they are >= 0
-// or NaN, and a NaN there is in the probe too, which then overrides every figure.
+// maximum. Maxima and sums are kept lane-wise and folded once after the loop (the same
+// figures: maxima are exact); a NaN the maxima drop is in the probe too, which then
+// overrides every figure.
 // Without footstep variables (kShifts false) the shift is left out instead of added as 0.0:
 // only the sign of a zero in the reference can differ, which no figure shows. With them, the
 // footsteps' stationarity sums of eq. (7.3) are accumulated in the same pass (into feet).
@@ -175,14 +203,17 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
   const Vector6 x0 = p.initial.stacked();
   DynamicsRun dynamics(p);
   const PairDynamics* in = &dynamics.first();  // from sample k-1 to k
-  double dynamics_abs = 0.0, stationarity_abs = 0.0, stationarity_rel = 0.0;
-  double bound_violation = 0.0;
+  // Lane-wise, folded once after the loop: the maxima of |d|, of |st| and |su|, of the bound
+  // violations, and the probe's sums.
+  Pair dynamics_abs = Pair::Zero(), stationarity_abs = Pair::Zero();
+  Pair bound_violation = Pair::Zero(), sums = Pair::Zero();
+  double stationarity_rel = 0.0;
+  const Pair ones = Pair::Ones();
+  // The relative figures so far in both lanes, to rule samples out (see below).
+  Pair dynamics_gate = Pair::Zero(), stationarity_gate = Pair::Zero();
   // Rarely updated, kept in r (fewer spills in the loop: 0.9% of its instructions).
   r.dynamics_relative = 0.0, r.complementarity = 0.0, r.complementarity_relative = 0.0;
-  double sum = probe;
-  const double c_jerk = 0.5 * p.weights.jerk, c_zmp = 0.5 * p.weights.zmp;
-  const double c_velocity = 0.5 * p.weights.velocity;
-  const double c_acceleration = 0.5 * p.weights.acceleration;
+  const HalfWeights c(p.weights);
   double f_sum = 0.0;  // the objective's terms
   Rotation rot(p.preview[0].theta);
   for (int k = 1; k <= n; ++k) {
@@ -195,56 +226,68 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
     const bool last = k == n;
     const PairDynamics& next = last ? kNone : dynamics.at(k);
     const double* ln = last ? kZero6 : s.dynamics_multiplier.col(k).data();  // lambda_{k+1}
-    const Pair u = pair(uc), mu = pair(muc);
+    const Pair u = pair(uc);
     Pair shift = Pair::Zero();
     if (kShifts) shift = support_shift(q, feet);
     rot.set(q.theta);
     const Pair ref = kShifts ? Pair(pair(q.zmp_ref.data()) + shift) : pair(q.zmp_ref.data());
+    const Pair x0k = rows(x, 0), x1k = rows(x, 1), x2k = rows(x, 2);
     if (kObjective) {  // the operations of sample_objective
-      f_sum += c_jerk * squared(u);
-      Pair e = rows(x, 0) - pair(q.zmp_ref.data());
+      Pair e = x0k - pair(q.zmp_ref.data());
       if (kShifts) e -= shift;
-      f_sum += c_zmp * squared(e);
-      f_sum += c_velocity * squared(rows(x, 1));
-      f_sum += c_acceleration * squared(rows(x, 2));
+      f_sum = objective_terms(f_sum, c, u, e, x);
     }
 
     // Dynamics, eq. (2.4): A_{k-1} x_{k-1} + B_{k-1} u_{k-1} - x_k.
     const Pair xp0 = rows(xp, 0), xp1 = rows(xp, 1), xp2 = rows(xp, 2);
-    const Pair x0k = rows(x, 0), x1k = rows(x, 1), x2k = rows(x, 2);
     const Pair d0 = xp0 + in->T * xp1 + in->a13 * xp2 + in->b1 * u - x0k;
     const Pair d1 = xp1 + in->T * xp2 + in->b2 * u - x1k;
     const Pair d2 = xp2 + in->T * u - x2k;
-    const double dyn = max_of(max3(d0.abs(), d1.abs(), d2.abs()));
+    sums += d0, sums += d1, sums += d2;
+    const Pair dm = max3(d0.abs(), d1.abs(), d2.abs());
     // Stationarity in x_k, eq. (2.5): Q x + q - lambda_k + A_k^T lambda_{k+1} - Rbar_k mu_k.
     const Pair l0 = rows(l, 0), l1 = rows(l, 1), l2 = rows(l, 2);
     const Pair n0 = rows(ln, 0), n1 = rows(ln, 1), n2 = rows(ln, 2);
-    const Pair st0 = w_zmp * x0k - w_zmp * ref - l0 + n0 - rot.apply(mu);
+    // R mu = 0 at the many samples with mu = 0 (+-0): no term then (the sign of a zero of st0
+    // shows in no figure).
+    const bool bound = any_nonzero(muc);
+    const Pair wz = w_zmp * x0k;
+    Pair st0 = wz - w_zmp * ref - l0 + n0;
+    if (bound) st0 -= rot.apply(pair(muc));
     const Pair st1 = w_velocity * x1k - l1 + (next.T * n0 + n1);
     const Pair st2 = w_acceleration * x2k - l2 + (next.a13 * n0 + next.T * n1 + n2);
-    const double st_norm = max_of(max3(st0.abs(), st1.abs(), st2.abs()));
+    sums += st0, sums += st1, sums += st2;
+    const Pair sm = max3(st0.abs(), st1.abs(), st2.abs());
     // Stationarity in u_{k-1}: w_jerk u + B_{k-1}^T lambda_k.
     const Pair su = w_jerk * u + in->b1 * l0 + in->b2 * l1 + in->T * l2;
-    const double su_norm = max_of(su.abs());
-    const Pair terms = (d0 + d1 + d2) + (st0 + st1 + st2) + su;
-    sum = sum + terms(0) + terms(1);  // the per-axis order: the same overflow, the same bits
-    dynamics_abs = std::max(dynamics_abs, dyn);
-    stationarity_abs = std::max(stationarity_abs, std::max(st_norm, su_norm));
-    if (!(dyn <= r.dynamics_relative))
-      r.dynamics_relative = std::max(r.dynamics_relative, dyn / dynamics_scale(xp, x, uc, *in));
-    // The scale is at least max(1, |lambda_k|, |w_zmp z_k|), and a rounded quotient does not
-    // grow with its divisor: most samples are ruled out by that, with the same result.
-    const Pair st_floor = max3(l0.abs(), l1.abs(), l2.abs()).max((w_zmp * x0k).abs());
-    if (!(st_norm / fold_max(1.0, st_floor) <= stationarity_rel))
-      stationarity_rel = std::max(
-          stationarity_rel, st_norm / state_stationarity_scale(w, x, ref, l, ln, muc, next));
-    if (!(su_norm <= stationarity_rel))
-      stationarity_rel =
-          std::max(stationarity_rel, su_norm / input_stationarity_scale(w, uc, l, *in));
+    sums += su;
+    const Pair um = su.abs();
+    dynamics_abs = dynamics_abs.max(dm), stationarity_abs = stationarity_abs.max(sm.max(um));
+    // The relative figures: the scale of (2.5) is at least max(1, |lambda_k|, |w_zmp z_k|),
+    // that of (2.4) and of the input's at least 1, and a rounded quotient does not grow with
+    // its divisor: a sample whose lanes are within the figures so far, each with the bound of
+    // its own lane, is ruled out (most are). The others are measured as one per-axis fold.
+    const Pair floor = max3(l0.abs(), l1.abs(), l2.abs()).max(wz.abs()).max(ones);
+    const Pair excess = (dm - dynamics_gate).max(um.max(sm / floor) - stationarity_gate);
+    if (max_of(excess) > 0.0) {
+      const double dyn = max_of(dm), st_norm = max_of(sm), su_norm = max_of(um);
+      double& dynamics_rel = r.dynamics_relative;
+      if (!(dyn <= dynamics_rel))
+        dynamics_rel = std::max(dynamics_rel, dyn / dynamics_scale(xp, x, uc, *in));
+      if (!(st_norm / fold_max(1.0, floor) <= stationarity_rel))
+        stationarity_rel = std::max(
+            stationarity_rel, st_norm / state_stationarity_scale(w, x, ref, l, ln, muc, next));
+      if (!(su_norm <= stationarity_rel))
+        stationarity_rel =
+            std::max(stationarity_rel, su_norm / input_stationarity_scale(w, uc, l, *in));
+      dynamics_gate = Pair::Constant(dynamics_rel);
+      stationarity_gate = Pair::Constant(stationarity_rel);
+    }
 
     // Eq. (7.3), the terms of sample k for each footstep i it names: a_ki R_i^T (R_k mu_k -
     // w_zmp e_k), e_k = z_k - zref_k - shift_k, in the order of the per-footstep loop.
     if (kShifts) {
+      const Pair mu = pair(muc);
       const Pair e = w_zmp * (x0k - pair(q.zmp_ref.data()) - shift);
       const Pair t = rot.apply(mu) - e;
       // The terms' magnitude: w_zmp e_k and, as in the scale of (2.5), w_zmp z_k and the
@@ -261,25 +304,27 @@ void sample_residuals(const Problem& p, const Solution& s, const Weights& w, Kkt
 
     // Bounds on R^T z and complementarity with mu (positive: lower, negative: upper).
     const Pair local = rot.apply_transposed(kShifts ? Pair(x0k - shift) : x0k);  // R^T (z - shift)
-    sum += local(0) + local(1);
+    sums += local;
     const Pair lo = pair(q.zmp_min.data()), hi = pair(q.zmp_max.data());
-    bound_violation = fold_max(bound_violation, (lo - local).max(local - hi));
-    for (int a = 0; a < 2; ++a) {
-      if (muc[a] != 0.0) {
-        const double v = local(a);
-        const double gap = muc[a] > 0.0 ? std::abs(v - lo(a)) : std::abs(hi(a) - v);
-        const double m = std::abs(muc[a]);
-        r.complementarity = std::max(r.complementarity, m * gap);
-        r.complementarity_relative =
-            std::max(r.complementarity_relative, m * gap / std::max(1.0, m));
+    bound_violation = bound_violation.max((lo - local).max(local - hi));
+    if (bound) {
+      for (int a = 0; a < 2; ++a) {
+        if (muc[a] != 0.0) {
+          const double v = local(a);
+          const double gap = muc[a] > 0.0 ? std::abs(v - lo(a)) : std::abs(hi(a) - v);
+          const double m = std::abs(muc[a]);
+          r.complementarity = std::max(r.complementarity, m * gap);
+          r.complementarity_relative =
+              std::max(r.complementarity_relative, m * gap / std::max(1.0, m));
+        }
       }
     }
     in = &next;
   }
-  r.dynamics = dynamics_abs;
-  r.stationarity = stationarity_abs, r.stationarity_relative = stationarity_rel;
-  r.bound_violation = bound_violation;
-  probe = sum;
+  r.dynamics = fold_max(0.0, dynamics_abs), r.stationarity = fold_max(0.0, stationarity_abs);
+  r.stationarity_relative = stationarity_rel;
+  r.bound_violation = fold_max(0.0, bound_violation);
+  probe = probe + sums(0) + sums(1);
   if (kObjective) *objective = f_sum;
 }
 
@@ -332,19 +377,14 @@ void footstep_residuals(const Problem& p, const Solution& s, const Weights& w,
 // of per-axis squared norms).
 template <bool kShifts>
 double sample_objective(const Problem& p, const Solution& s, const FootstepRows* feet) {
-  const Weights& w = p.weights;
-  const double c_jerk = 0.5 * w.jerk, c_zmp = 0.5 * w.zmp, c_velocity = 0.5 * w.velocity;
-  const double c_acceleration = 0.5 * w.acceleration;
+  const HalfWeights c(p.weights);
   double f = 0.0;
   for (int k = 1; k <= p.size(); ++k) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
     const double* x = s.state.col(k - 1).data();
-    f += c_jerk * squared(pair(s.jerk.col(k - 1).data()));
     Pair e = rows(x, 0) - pair(q.zmp_ref.data());
     if (kShifts) e -= support_shift(q, feet);
-    f += c_zmp * squared(e);
-    f += c_velocity * squared(rows(x, 1));
-    f += c_acceleration * squared(rows(x, 2));
+    f = objective_terms(f, c, pair(s.jerk.col(k - 1).data()), e, x);
   }
   return f;
 }

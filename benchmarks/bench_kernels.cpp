@@ -30,8 +30,8 @@ Problem problem(int n, bool coupled) {
 
 /// The Schur complement of the problem with every bound free (as ActiveSetSolver loads it).
 /// With both ZMP components free, W = D whatever the angle (eq. 5.4): x and y stay decoupled.
-/// `coupled` fixes the x bound of sample 2 (stage 1): the rotation then couples x and y from
-/// block row 1 on, so nearly all rows take the 6x6 path.
+/// `coupled` fixes the x bound of sample 2 (stage 1): the rotation then couples x and y in
+/// block rows 1 and 2, row 2 the junction (docs/formulation.md Sec. 5.7), later rows backward.
 void load(BlockTridiagonalSchur& schur, const Problem& p, bool coupled) {
   const int n = p.size();
   const Weights& w = p.weights;

@@ -157,13 +157,14 @@ struct ActiveSetSolver::Workspace {
   // The refinement passes after the first (eq. 5.9), from the defect in rhs.
   double refine_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam,
                     double defect);
-  // v = y, u = 0 and the defect E y - e into r.
-  void start_from_y(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& r);
+  // The defect E y - e of v = y, u = 0 (the first pass of eq. 5.9) into r.
+  void start_from_y(bool homogeneous, Matrix6X& r);
   bool solve_eqp_with_footsteps(double& defect);
   // v -= D E^T dlambda (dlambda in dl), then the dynamics defect of v into rhs, in one pass
-  // (dl may be rhs itself); or one of the two (the correction alone returns 0).
+  // (dl may be rhs itself); or one of the two (the correction alone returns 0). kFromY: the
+  // first pass, from v = y, u = 0 (read from y_zmp, not from c and uu).
   enum class Pass { correct, correct_and_measure, measure };
-  template <Pass kPass = Pass::correct_and_measure>
+  template <Pass kPass = Pass::correct_and_measure, bool kFromY = false>
   double correct_and_measure(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu,
                              const Matrix6X& dl);
   double shift_multiplier(int c, double* scale = nullptr) const;
@@ -174,8 +175,10 @@ struct ActiveSetSolver::Workspace {
   // Algorithm 1 from the working set in `working`; guess: the guessed solution for the
   // feasible start (eq. 4.1), which is made only when it is needed.
   SolveStatus run(const Solution* guess);
-  // The working set of a solve: the guess where it names a finite bound, free elsewhere.
+  // The working set of a solve: the guess where it names a finite bound, free elsewhere;
+  // and D of every stage for it.
   void set_working(const ActiveSet& guess);
+  bool fixes_none = true;  // set_working fixed no ZMP component
   bool started = false;  // whether cbar, u hold a feasible iterate (run)
   // Whether solve() was given no working set (solve(problem), or an empty ActiveSet): a hot
   // start whose working set is empty mostly has a feasible first EQP, a cold start on a walk
@@ -376,13 +379,14 @@ double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eige
   // applies the correction -D E^T dlambda to v itself: recomputing v from the whole lambda
   // would cancel its large entries again and lose the digits the refinement gained.
   // The first solve in lam itself: lambda = 0 before it, so dlambda is lambda.
-  start_from_y(homogeneous, c, uu, lam);
+  start_from_y(homogeneous, lam);
   schur.solve(lam.leftCols(n));
   if (!measure) {
-    correct_and_measure<Pass::correct>(homogeneous, c, uu, lam);
+    correct_and_measure<Pass::correct, true>(homogeneous, c, uu, lam);
     return NAN;
   }
-  return refine_eqp(homogeneous, c, uu, lam, correct_and_measure(homogeneous, c, uu, lam));
+  return refine_eqp(homogeneous, c, uu, lam,
+                    correct_and_measure<Pass::correct_and_measure, true>(homogeneous, c, uu, lam));
 }
 
 double ActiveSetSolver::Workspace::refine_eqp(bool homogeneous, Matrix6X& c,
@@ -424,12 +428,11 @@ SolveStatus ActiveSetSolver::Workspace::inaccurate(double defect) {
   return SolveStatus::numerical_failure;
 }
 
-// v = y, u = 0 and r = E y - e, the defect of the first pass of eq. (5.9). y is zero but
-// for the rotated ZMP and A e1 = e1 (eq. 1.3), so per axis the defect of sample k is
-// (z_{k-1} - z_k, 0, 0) with z_k = R_k zbar_k; sample 1 starts from x0 (0 when homogeneous).
-void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& c,
-                                              Eigen::Matrix2Xd& uu, Matrix6X& rr) {
-  uu.leftCols(n).setZero();
+// r = E y - e, the defect of v = y, u = 0, the first pass of eq. (5.9) (its correction
+// reads v from y_zmp). y is zero but for the rotated ZMP and A e1 = e1 (eq. 1.3), so per
+// axis the defect of sample k is (z_{k-1} - z_k, 0, 0) with z_k = R_k zbar_k; sample 1
+// starts from x0 (0 when homogeneous).
+void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& rr) {
   Pair prev = Pair::Zero();  // z_{k-1}; for k = 1 the ZMP row of A_0 x0
   const SampleDynamics& d0 = schur.stage(0).dynamics;
   const double* x = x0.data();
@@ -437,8 +440,6 @@ void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& c,
   for (int k = 1; k <= n; ++k) {
     const Pair y = pair(y_zmp.col(k - 1).data());
     const Pair z = rotate(rot(0, k - 1), rot(1, k - 1), y);
-    double* ck = c.col(k - 1).data();
-    ck[0] = y(0), ck[1] = 0.0, ck[2] = 0.0, ck[3] = y(1), ck[4] = 0.0, ck[5] = 0.0;
     double* r = rr.col(k - 1).data();
     const Pair r0 = prev - z;
     r[0] = r0(0), r[1] = 0.0, r[2] = 0.0, r[3] = r0(1), r[4] = 0.0, r[5] = 0.0;
@@ -524,7 +525,7 @@ bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
 // only, so its defect can replace dlambda_k at once. Returns the largest defect relative to
 // the magnitude of the terms of its sample, as compute_kkt_residuals measures it, and
 // infinity when an entry is not finite.
-template <ActiveSetSolver::Workspace::Pass kPass>
+template <ActiveSetSolver::Workspace::Pass kPass, bool kFromY>
 double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6X& c,
                                                        Eigen::Matrix2Xd& uu,
                                                        const Matrix6X& dl) {
@@ -535,6 +536,7 @@ double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6
   Pair l0 = rows(dl.col(0).data(), 0), l1 = rows(dl.col(0).data(), 1);
   Pair l2 = rows(dl.col(0).data(), 2);  // dlambda_k
   constexpr bool kCorrect = kPass != Pass::measure, kMeasure = kPass != Pass::correct;
+  static_assert(kCorrect || !kFromY, "the first pass corrects v = y");
   bool inside = true;
   for (int k = 1; k <= n; ++k) {
     const double cs = rot(0, k - 1), sn = rot(1, k - 1);
@@ -542,7 +544,12 @@ double ActiveSetSolver::Workspace::correct_and_measure(bool homogeneous, Matrix6
     const SampleDynamics& d = st.dynamics;
     double* ck = c.col(k - 1).data();
     double* uk = uu.col(k - 1).data();
-    Pair zbar = rows(ck, 0), x1k = rows(ck, 1), x2k = rows(ck, 2), ua = pair(uk);
+    Pair zbar, x1k, x2k, ua;
+    if (kFromY) {  // v = y, u = 0
+      zbar = pair(y_zmp.col(k - 1).data()), x1k = x2k = ua = Pair::Zero();
+    } else {
+      zbar = rows(ck, 0), x1k = rows(ck, 1), x2k = rows(ck, 2), ua = pair(uk);
+    }
     if (kCorrect) {
       // The correction of cbar_k and u_{k-1}.
       Pair g0 = -l0, g1 = -l1, g2 = -l2;
@@ -717,13 +724,22 @@ void ActiveSetSolver::Workspace::set_working(const ActiveSet& guess) {
       }
     }
   }
-  for (int k = 1; k <= std::min(n, guess.samples()); ++k) {
+  // With D of every stage (set_stage_weights), in the same pass.
+  const int guessed = std::min(n, guess.samples());
+  fixes_none = true;
+  for (int k = 1; k <= n; ++k) {
+    Vector6& d = schur.stage(k - 1).d_state;
+    d = d_free;
+    if (k > guessed) continue;
     for (int a = 0; a < 2; ++a) {
       const BoundState b = guess.at(k, a);
       const bool finite = b == BoundState::lower   ? std::isfinite(lower(a, k - 1))
                           : b == BoundState::upper ? std::isfinite(upper(a, k - 1))
                                                    : false;
-      if (finite) working.at(k, a) = b;
+      if (!finite) continue;
+      working.at(k, a) = b;
+      d(component(a)) = 0.0;
+      fixes_none = false;
     }
   }
 }
@@ -739,13 +755,8 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
   bool first_removal = true;  // of the multiplier check (Sec. 6, step 2.5)
   int dirty = 0;  // first block row whose factor is out of date
   int steps = 0;  // blocked steps taken
-  for (int k = 1; k <= n; ++k) set_stage_weights(k);
-  // With no ZMP component fixed the first EQP is the unconstrained one, whose factor the
-  // Schur kernel keeps apart: on a walk it repeats from one QP to the next.
-  const auto first_fixed =
-      std::find_if(working.state.begin(), working.state.begin() + 2 * n,
-                   [](BoundState b) { return b != BoundState::free; });
-  const bool fixes_none = first_fixed == working.state.begin() + 2 * n;
+  // With no ZMP component fixed (set_working) the first EQP is the unconstrained one, whose
+  // factor the Schur kernel keeps apart: on a walk it repeats from one QP to the next.
   for (int iter = 0; iter < settings.max_iterations; ++iter) {
     info.iterations = iter + 1;
     const bool unconstrained = iter == 0 && fixes_none;

@@ -151,14 +151,16 @@ struct ActiveSetSolver::Workspace {
   // The EQP for the y in y_zmp: into (c, uu, lam); homogeneous: x0 = 0 (a sensitivity).
   // Returns the relative dynamics defect left; with measure false, NAN: the defect is
   // neither measured nor refined (measure_eqp does both later, if the solution is used).
+  // with_y: y_zmp is first made from the working set, as fill_y(nullptr), in the same pass.
   double solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam,
-                   bool measure = true);
+                   bool measure = true, bool with_y = false);
   double measure_eqp(Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam);
   // The refinement passes after the first (eq. 5.9), from the defect in rhs.
   double refine_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam,
                     double defect);
-  // The defect E y - e of v = y, u = 0 (the first pass of eq. 5.9) into r.
-  void start_from_y(bool homogeneous, Matrix6X& r);
+  // The defect E y - e of v = y, u = 0 (the first pass of eq. 5.9) into r; with_y: y_zmp
+  // made first, as fill_y(nullptr).
+  void start_from_y(bool homogeneous, Matrix6X& r, bool with_y);
   bool solve_eqp_with_footsteps(double& defect);
   // v -= D E^T dlambda (dlambda in dl), then the dynamics defect of v into rhs, in one pass
   // (dl may be rhs itself); or one of the two (the correction alone returns 0). kFromY: the
@@ -374,12 +376,12 @@ void ActiveSetSolver::Workspace::fill_y_sensitivity(int c) {
 // r - S lambda, computed directly from the dynamics; lambda += S^-1 defect until it is at
 // rounding level. homogeneous: e = 0 (x0 = 0), the sensitivity of eq. (7.5).
 double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu,
-                                             Matrix6X& lam, bool measure) {
+                                             Matrix6X& lam, bool measure, bool with_y) {
   // First pass: v = y (lambda = 0), so the defect is E y - e (start_from_y). Each pass
   // applies the correction -D E^T dlambda to v itself: recomputing v from the whole lambda
   // would cancel its large entries again and lose the digits the refinement gained.
   // The first solve in lam itself: lambda = 0 before it, so dlambda is lambda.
-  start_from_y(homogeneous, lam);
+  start_from_y(homogeneous, lam, with_y);
   schur.solve(lam.leftCols(n));
   if (!measure) {
     correct_and_measure<Pass::correct, true>(homogeneous, c, uu, lam);
@@ -432,13 +434,21 @@ SolveStatus ActiveSetSolver::Workspace::inaccurate(double defect) {
 // reads v from y_zmp). y is zero but for the rotated ZMP and A e1 = e1 (eq. 1.3), so per
 // axis the defect of sample k is (z_{k-1} - z_k, 0, 0) with z_k = R_k zbar_k; sample 1
 // starts from x0 (0 when homogeneous).
-void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& rr) {
+void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& rr, bool with_y) {
   Pair prev = Pair::Zero();  // z_{k-1}; for k = 1 the ZMP row of A_0 x0
   const SampleDynamics& d0 = schur.stage(0).dynamics;
   const double* x = x0.data();
   if (!homogeneous) prev = rows(x, 0) + d0.T * rows(x, 1) + d0.a13 * rows(x, 2);
+  const double* source[3] = {ref.data(), lower.data(), upper.data()};  // as fill_y
+  const BoundState* state = working.state.data();
   for (int k = 1; k <= n; ++k) {
-    const Pair y = pair(y_zmp.col(k - 1).data());
+    double* yk = y_zmp.col(k - 1).data();
+    if (with_y) {
+      const std::size_t e = 2 * static_cast<std::size_t>(k - 1);
+      yk[0] = source[static_cast<int>(state[e])][e] + 0.0;
+      yk[1] = source[static_cast<int>(state[e + 1])][e + 1] + 0.0;
+    }
+    const Pair y = pair(yk);
     const Pair z = rotate(rot(0, k - 1), rot(1, k - 1), y);
     double* r = rr.col(k - 1).data();
     const Pair r0 = prev - z;
@@ -775,8 +785,7 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
     pending_measure = measured && defer_measure && steps == 0 && !(iter == 0 && cold_start);
     double defect = 0.0;
     if (m == 0) {
-      fill_y(nullptr);
-      defect = solve_eqp(false, cbar_next, u_next, lambda, measured && !pending_measure);
+      defect = solve_eqp(false, cbar_next, u_next, lambda, measured && !pending_measure, true);
     } else if (!solve_eqp_with_footsteps(defect)) {
       info.message = "the reduced footstep system lost positive definiteness";
       return SolveStatus::numerical_failure;

@@ -969,11 +969,13 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
 void ActiveSetSolver::Workspace::write_solution() {
   // Allocates only when N or the footstep count changes.
   if (solution.size() != n || solution.footstep_count() != m) solution.resize(n, m);
+  int active_footsteps = 0, active_samples = 0;
   for (int c = 0; c < 2 * m; ++c) {
     const int i = c / 2, a = c % 2;
+    const bool active = working.footstep(i, a) != BoundState::free;
     solution.footstep_shift(a, i) = shift(a, i);
-    solution.footstep_multiplier(a, i) =
-        working.footstep(i, a) == BoundState::free ? 0.0 : shift_multiplier(c);
+    solution.footstep_multiplier(a, i) = active ? shift_multiplier(c) : 0.0;
+    active_footsteps += active;
   }
   for (int k = 1; k <= n; ++k) {
     // x_k = cbar_k with its ZMP rotated back, z_k = R_k zbar_k, written in place: a 6-vector
@@ -985,11 +987,13 @@ void ActiveSetSolver::Workspace::write_solution() {
     x[3] = sn * c[0] + cs * c[3], x[4] = c[4], x[5] = c[5];
     solution.jerk.col(k - 1) = u.col(k - 1);
     solution.dynamics_multiplier.col(k - 1) = lambda.col(k - 1);
-    for (int a = 0; a < 2; ++a)
-      solution.bound_multiplier(a, k - 1) =
-          working.at(k, a) == BoundState::free ? 0.0 : multiplier(k, a, cbar);
+    for (int a = 0; a < 2; ++a) {
+      const bool active = working.at(k, a) != BoundState::free;
+      solution.bound_multiplier(a, k - 1) = active ? multiplier(k, a, cbar) : 0.0;
+      active_samples += active;
+    }
   }
-  info.active_set_size = working.count();
+  info.active_set_size = active_footsteps + active_samples;  // working.count()
 }
 
 ActiveSetSolver::ActiveSetSolver(int max_samples, ActiveSetSettings settings,

@@ -200,7 +200,7 @@ struct ActiveSetSolver::Workspace {
   // Measures (and refines) the pending EQP solution; true if the refinement changed it.
   bool settle(double& defect);
   SolveStatus inaccurate(double defect);
-  int add_violation_peaks();
+  int add_violation_peaks(bool slide);
   void write_solution();
 };
 
@@ -674,7 +674,11 @@ bool ActiveSetSolver::Workspace::eqp_feasible() const { return corrected_inside;
 // The working-set guess of eq. (6.3): along each axis, every run of consecutive samples whose
 // free component the EQP solution (cbar_next) puts beyond the same bound contributes its
 // farthest sample, fixed on that bound. Returns the first sample changed (n + 1 if none).
-int ActiveSetSolver::Workspace::add_violation_peaks() {
+// slide (the first round of a hot start): a peak right before a sample fixed on the same
+// bound (the same value) takes that bound over, which is freed: a window that moved
+// forward by a fraction of a sample maps a bound to the sample after the one that now
+// holds it (docs/formulation.md Sec. 6, step 2.3).
+int ActiveSetSolver::Workspace::add_violation_peaks(bool slide) {
   int first = n + 1;
   for (int a = 0; a < 2; ++a) {
     const int c = component(a);
@@ -694,6 +698,13 @@ int ActiveSetSolver::Workspace::add_violation_peaks() {
         set_stage_weights(peak);
         first = std::min(first, peak);
         ++info.added;
+        if (slide && peak < n && working.at(peak + 1, a) == side &&
+            (side == BoundState::lower ? lower(a, peak) == lower(a, peak - 1)
+                                       : upper(a, peak) == upper(a, peak - 1))) {
+          working.at(peak + 1, a) = BoundState::free;
+          set_stage_weights(peak + 1);
+          ++info.removed;
+        }
         peak = 0;
       }
       if (s == BoundState::free) continue;
@@ -810,8 +821,8 @@ SolveStatus ActiveSetSolver::Workspace::run(const Solution* guess) {
         // The first round also frees the given guess's wrong-signed bounds: the multipliers
         // of an infeasible EQP are no proof, but a wrong hot start shows there (Sec. 6).
         const int freed = first_round ? free_wrong_signed() : n + 1;
+        const int first = std::min(add_violation_peaks(first_round && !cold_start), freed);
         first_round = false;
-        const int first = std::min(add_violation_peaks(), freed);
         if (first <= n) {
           dirty = first - 1;
           guess_round = true;

@@ -10,8 +10,10 @@
 
 #include "dense_reference.hpp"
 #include "random_problem.hpp"
+#include "zmpc/bench/sequence.hpp"
 #include "zmpc/model/kkt.hpp"
 #include "zmpc/solvers/active_set.hpp"
+#include "zmpc/walking/preview.hpp"
 
 namespace zmpc {
 namespace {
@@ -153,9 +155,11 @@ TEST(ActiveSet, HotStartGivesTheColdOptimumWithFewerIterations) {
 }
 
 // Eq. (6.3) on an EQP solution: `set` gains the farthest sample of each run of samples whose
-// component, free in `set` and not `on_bound`, lies beyond the same bound.
+// component, free in `set` and not `on_bound`, lies beyond the same bound. With slide (a hot
+// start's first round), a peak's next sample, if `set` fixes it on the same bound of the same
+// value, is freed (docs/formulation.md Sec. 6, step 2.3).
 ActiveSet with_violation_peaks(const Problem& p, const Solution& eqp, ActiveSet set,
-                               const ActiveSet& on_bound) {
+                               const ActiveSet& on_bound, bool slide = false) {
   for (int a = 0; a < 2; ++a) {
     int peak = 0;
     double farthest = 0.0;
@@ -170,7 +174,16 @@ ActiveSet with_violation_peaks(const Problem& p, const Solution& eqp, ActiveSet 
         if (z(a) < s.zmp_min(a)) b = BoundState::lower, beyond = s.zmp_min(a) - z(a);
         if (z(a) > s.zmp_max(a)) b = BoundState::upper, beyond = z(a) - s.zmp_max(a);
       }
-      if (peak > 0 && b != side) set.at(peak, a) = side, peak = 0;
+      if (peak > 0 && b != side) {
+        set.at(peak, a) = side;
+        const auto bound = [&](int j) {
+          const PreviewSample& q = p.preview[static_cast<std::size_t>(j - 1)];
+          return side == BoundState::lower ? q.zmp_min(a) : q.zmp_max(a);
+        };
+        if (slide && peak < p.size() && set.at(peak + 1, a) == side && bound(peak + 1) == bound(peak))
+          set.at(peak + 1, a) = BoundState::free;
+        peak = 0;
+      }
       if (b != BoundState::free && (peak == 0 || beyond > farthest))
         peak = k, side = b, farthest = beyond;
     }
@@ -229,6 +242,41 @@ TEST(ActiveSet, ViolationPeaksAreTheFarthestSampleOfEachRun) {
 // A hot start whose first EQP leaves the bounds: the first round frees the guessed bounds
 // whose multipliers have the wrong sign and adds the violation peaks, both read from that
 // EQP (here an independent dense solve on the guessed set).
+// The paper's walk at N = 25 (T = 60 ms) with a 20 ms control period: the window slides by a
+// third of a sample per QP, and the bound at the first sample of the next single support
+// (y, lower) moves from sample 14 to 13 between the first two QPs. The map of the hot start
+// (nearest in time) keeps it at 14; the first EQP then leaves the bound at 13, and the guess
+// round fixes 13 and frees 14 at once: two EQPs, the cold start's optimum. Without the
+// slide the round only adds 13, the second EQP is feasible with 14's multiplier of the wrong
+// sign, and a third EQP follows its removal.
+TEST(ActiveSet, HotStartSlidesABoundThatMovedWithTheWindow) {
+  bench::WalkSetup setup = bench::paper_walk(3);
+  setup.samples = 25;
+  const bench::WalkSequence seq = bench::make_walk_sequence(setup);
+  const bench::QpCase &first = seq.qps[0], &second = seq.qps[1];
+  ActiveSetSolver cold(25), hot(25);
+  ASSERT_EQ(cold.solve(first.problem), SolveStatus::solved);
+  ActiveSet guess = cold.active_set();
+  std::vector<int> from;
+  walking::match_samples(first.times, second.times, from);
+  walking::keep_terminal(from, 25);
+  guess.remap(from);
+  ASSERT_EQ(cold.solve(second.problem), SolveStatus::solved);
+  // The premise: the bound moved from 14 to 13, the guess keeps it at 14.
+  ASSERT_EQ(guess.at(14, 1), BoundState::lower);
+  ASSERT_EQ(guess.at(13, 1), BoundState::free);
+  ASSERT_EQ(cold.active_set().at(13, 1), BoundState::lower);
+  ASSERT_EQ(cold.active_set().at(14, 1), BoundState::free);
+  ASSERT_EQ(hot.solve(second.problem, guess), SolveStatus::solved);
+  EXPECT_EQ(hot.info().iterations, 2);
+  EXPECT_EQ(hot.info().removed, 1);
+  EXPECT_EQ(hot.active_set().state, cold.active_set().state);
+  EXPECT_NEAR(hot.info().objective, cold.info().objective,
+              1e-9 * std::abs(cold.info().objective));
+  const KktResiduals r = compute_kkt_residuals(second.problem, hot.solution());
+  EXPECT_LT(r.max_relative(), kKktTolerance);
+}
+
 TEST(ActiveSet, FirstGuessRoundFreesWrongSignedBoundsAndAddsPeaks) {
   int freed = 0, rounds = 0;
   for (std::uint64_t seed = 650; seed < 680; ++seed) {
@@ -255,7 +303,7 @@ TEST(ActiveSet, FirstGuessRoundFreesWrongSignedBoundsAndAddsPeaks) {
         if (!right) kept.at(k, a) = BoundState::free, ++freed;
       }
     }
-    const ActiveSet expected = with_violation_peaks(p, eqp.solution, kept, guess);
+    const ActiveSet expected = with_violation_peaks(p, eqp.solution, kept, guess, true);
     ActiveSetSettings one;
     one.max_iterations = 1;
     ActiveSetSolver solver(p.size(), one);

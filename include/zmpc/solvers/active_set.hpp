@@ -45,8 +45,10 @@ struct ActiveSetSettings {
   /// first iterate exists, each one adds its violation peaks to the working set, the
   /// farthest sample of every run of samples beyond the same bound (docs/formulation.md
   /// eq. 6.3), instead of one bound per iteration from a start point; the first such round
-  /// also frees the guess's bounds whose multipliers at that EQP have the wrong sign. The
-  /// optimum is the same; a cold start on the paper's walk takes 2.1 iterations, not 5.1.
+  /// also frees the guess's bounds whose multipliers at that EQP have the wrong sign, and
+  /// those a peak on the sample before takes over (a bound that moved one sample earlier
+  /// with the window, Sec. 6 step 2.3). The optimum is the same; a cold start on the
+  /// paper's walk takes 2.1 iterations, not 5.1.
   bool guess_violation_peaks = true;
   double kkt_tolerance = 1e-9;
   /// When w_acceleration is 0 the Hessian is singular; as in Sec. V-C the solver then

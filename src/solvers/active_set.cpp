@@ -981,6 +981,10 @@ void ActiveSetSolver::Workspace::write_solution() {
   // Allocates only when N or the footstep count changes.
   if (solution.size() != n || solution.footstep_count() != m) solution.resize(n, m);
   int active_footsteps = 0, active_samples = 0;
+  // At N = capacity the iterate's jerk and lambda have the solution's sizes: their buffers
+  // are traded with the solution's after the loop (O(1); the next solve overwrites u and
+  // lambda before it reads them), else copied.
+  const bool trade = n == capacity;
   for (int c = 0; c < 2 * m; ++c) {
     const int i = c / 2, a = c % 2;
     const bool active = working.footstep(i, a) != BoundState::free;
@@ -996,8 +1000,10 @@ void ActiveSetSolver::Workspace::write_solution() {
     const double cs = rot(0, k - 1), sn = rot(1, k - 1);
     x[0] = cs * c[0] - sn * c[3], x[1] = c[1], x[2] = c[2];
     x[3] = sn * c[0] + cs * c[3], x[4] = c[4], x[5] = c[5];
-    solution.jerk.col(k - 1) = u.col(k - 1);
-    solution.dynamics_multiplier.col(k - 1) = lambda.col(k - 1);
+    if (!trade) {
+      solution.jerk.col(k - 1) = u.col(k - 1);
+      solution.dynamics_multiplier.col(k - 1) = lambda.col(k - 1);
+    }
     for (int a = 0; a < 2; ++a) {
       const bool active = working.at(k, a) != BoundState::free;
       solution.bound_multiplier(a, k - 1) = active ? multiplier(k, a, cbar) : 0.0;
@@ -1005,6 +1011,7 @@ void ActiveSetSolver::Workspace::write_solution() {
     }
   }
   info.active_set_size = active_footsteps + active_samples;  // working.count()
+  if (trade) solution.jerk.swap(u), solution.dynamics_multiplier.swap(lambda);
 }
 
 ActiveSetSolver::ActiveSetSolver(int max_samples, ActiveSetSettings settings,

@@ -249,6 +249,33 @@ TEST(ActiveSet, ViolationPeaksAreTheFarthestSampleOfEachRun) {
 // round fixes 13 and frees 14 at once: two EQPs, the cold start's optimum. Without the
 // slide the round only adds 13, the second EQP is feasible with 14's multiplier of the wrong
 // sign, and a third EQP follows its removal.
+// The solution does not depend on the solver's capacity: at N = capacity write_solution
+// trades the jerk and lambda buffers with the workspace's instead of copying them, and a
+// hot start that passes the solver's own solution as its guess reads only what was not
+// traded. The same bits with capacity N, N + 7 and with the guess copied first.
+TEST(ActiveSet, SolutionIsTheSameAtAnyCapacityAndWithItsOwnSolutionAsGuess) {
+  bench::WalkSetup setup = bench::paper_walk(3);
+  setup.samples = 25;
+  const bench::WalkSequence seq = bench::make_walk_sequence(setup);
+  ActiveSetSolver exact(25), roomy(32), own(25);
+  for (int i = 0; i < 6; ++i) {
+    const Problem& p = seq.qps[static_cast<std::size_t>(i)].problem;
+    const ActiveSet guess = exact.active_set();  // the previous QP's, unshifted
+    const Solution copied = exact.solution();
+    ASSERT_EQ(exact.solve(p, guess, i > 0 ? &copied : nullptr), SolveStatus::solved) << i;
+    ASSERT_EQ(roomy.solve(p, guess, i > 0 ? &copied : nullptr), SolveStatus::solved) << i;
+    ASSERT_EQ(own.solve(p, guess, i > 0 ? &own.solution() : nullptr), SolveStatus::solved) << i;
+    for (const ActiveSetSolver* other : {&roomy, &own}) {
+      const Solution &a = exact.solution(), &b = other->solution();
+      EXPECT_EQ(a.jerk, b.jerk) << i;
+      EXPECT_EQ(a.state, b.state) << i;
+      EXPECT_EQ(a.dynamics_multiplier, b.dynamics_multiplier) << i;
+      EXPECT_EQ(a.bound_multiplier, b.bound_multiplier) << i;
+      EXPECT_EQ(exact.info().iterations, other->info().iterations) << i;
+    }
+  }
+}
+
 TEST(ActiveSet, HotStartSlidesABoundThatMovedWithTheWindow) {
   bench::WalkSetup setup = bench::paper_walk(3);
   setup.samples = 25;

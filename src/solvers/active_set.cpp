@@ -382,7 +382,7 @@ double ActiveSetSolver::Workspace::solve_eqp(bool homogeneous, Matrix6X& c, Eige
   // would cancel its large entries again and lose the digits the refinement gained.
   // The first solve in lam itself: lambda = 0 before it, so dlambda is lambda.
   start_from_y(homogeneous, lam, with_y);
-  schur.solve(lam.leftCols(n));
+  schur.solve_zmp_rows(lam.leftCols(n));
   if (!measure) {
     correct_and_measure<Pass::correct, true>(homogeneous, c, uu, lam);
     return NAN;
@@ -433,7 +433,8 @@ SolveStatus ActiveSetSolver::Workspace::inaccurate(double defect) {
 // r = E y - e, the defect of v = y, u = 0, the first pass of eq. (5.9) (its correction
 // reads v from y_zmp). y is zero but for the rotated ZMP and A e1 = e1 (eq. 1.3), so per
 // axis the defect of sample k is (z_{k-1} - z_k, 0, 0) with z_k = R_k zbar_k; sample 1
-// starts from x0 (0 when homogeneous).
+// starts from x0 (0 when homogeneous). Only the ZMP rows are written after the first column
+// (the solve that follows, solve_zmp_rows, reads no other).
 void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& rr, bool with_y) {
   Pair prev = Pair::Zero();  // z_{k-1}; for k = 1 the ZMP row of A_0 x0
   const SampleDynamics& d0 = schur.stage(0).dynamics;
@@ -452,14 +453,14 @@ void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& rr, bo
     const Pair z = rotate(rot(0, k - 1), rot(1, k - 1), y);
     double* r = rr.col(k - 1).data();
     const Pair r0 = prev - z;
-    r[0] = r0(0), r[1] = 0.0, r[2] = 0.0, r[3] = r0(1), r[4] = 0.0, r[5] = 0.0;
+    r[0] = r0(0), r[3] = r0(1);  // the other rows: 0 (solve_zmp_rows does not read them)
     prev = z;
   }
-  if (!homogeneous) {  // A_0 x0 - x_1 in the velocities and accelerations
-    double* r = rr.col(0).data();
-    store_rows(r, 1, rows(x, 1) + d0.T * rows(x, 2));
-    store_rows(r, 2, rows(x, 2));
-  }
+  // A_0 x0 - x_1 in the velocities and accelerations of the first column (0 if homogeneous).
+  double* r = rr.col(0).data();
+  const Pair zero = Pair::Zero();
+  store_rows(r, 1, homogeneous ? zero : Pair(rows(x, 1) + d0.T * rows(x, 2)));
+  store_rows(r, 2, homogeneous ? zero : rows(x, 2));
 }
 
 // The EQP with free shift components (docs/formulation.md Sec. 7.3): the solution is

@@ -659,7 +659,16 @@ ZMPC_INLINE void store_inverse_product(double* b, const Pair* mi, const Triple& 
 // junction's x from both, then outwards x = w - K^T x' and x = v - G^T x'. On the decoupled
 // rows each step one 3x3 product per axis on the critical path, on the coupled rows one 6x6
 // product; no divisions.
-ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
+void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const { solve_impl<false>(b); }
+void BlockTridiagonalSchur::solve_zmp_rows(Eigen::Ref<Matrix6X> b) const { solve_impl<true>(b); }
+
+template <bool kZmpRows>
+ZMPC_FLATTEN void BlockTridiagonalSchur::solve_impl(Eigen::Ref<Matrix6X> b) const {
+  // Column i of b as first read: with kZmpRows only rows 0 and 3 after the first column.
+  auto first_read = [](int i, const double* bi) {
+    if (kZmpRows && i > 0) return Triple{load_pair(bi, 0), Pair::Zero(), Pair::Zero()};
+    return load_triple(bi);
+  };
   const int j = junction_[bank_];
   const bool junction_couples = junction_coupled_[bank_];
   const int c = std::min(bank_ == 0 && first_coupled_ < n_ ? first_coupled_ : n_, j);
@@ -667,7 +676,7 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   Triple z{Pair::Zero(), Pair::Zero(), Pair::Zero()};  // z of the previous row
   for (int i = 0; i < c; ++i) {  // forward over the decoupled rows
     double* bi = b.col(i).data();
-    Triple y = load_triple(bi);
+    Triple y = first_read(i, bi);
     if (i > 0) subtract(y, product(rows()[i - 1].k, z));
     z = y;
     store_inverse_product(bi, rows()[i].m_inv, y);
@@ -678,7 +687,11 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   auto coupled_forward = [&](int i, const CoupledRow& row, const Pair* extra) {
     const std::size_t ui = static_cast<std::size_t>(i);
     double* bi = b.col(i).data();
-    Pair zi[3] = {Pair(bi[0], bi[1]), Pair(bi[2], bi[3]), Pair(bi[4], bi[5])};
+    Pair zi[3];
+    if (kZmpRows && i > 0)  // entries 0 and 3 only
+      zi[0] = Pair(bi[0], 0.0), zi[1] = Pair(0.0, bi[3]), zi[2] = Pair::Zero();
+    else
+      zi[0] = Pair(bi[0], bi[1]), zi[1] = Pair(bi[2], bi[3]), zi[2] = Pair(bi[4], bi[5]);
     if (extra)
       for (int p = 0; p < 3; ++p) zi[p] -= extra[p];
     if (i > 0 && i == c) {  // K_{c,c-1} of the last decoupled row, per axis
@@ -707,7 +720,7 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
   Triple g{Pair::Zero(), Pair::Zero(), Pair::Zero()};  // y of the next row
   for (int i = n_ - 1; i > j; --i) {
     double* bi = b.col(i).data();
-    Triple y = load_triple(bi);
+    Triple y = first_read(i, bi);
     if (i + 1 < n_) subtract(y, product(bottom[i + 1].k, g));
     g = y;
     store_inverse_product(bi, bottom[i].m_inv, y);
@@ -721,7 +734,7 @@ ZMPC_FLATTEN void BlockTridiagonalSchur::solve(Eigen::Ref<Matrix6X> b) const {
                            Pair(e.e1(1), e.e2(1))};
     coupled_forward(j, junction_coupled_rows_[bank_], extra);
   } else {  // the rows before are decoupled too
-    Triple y = load_triple(bj);
+    Triple y = first_read(j, bj);
     subtract(y, e);
     if (j > 0) subtract(y, product(rows()[j - 1].k, z));
     store_inverse_product(bj, junction_rows_[bank_].m_inv, y);

@@ -5,6 +5,7 @@
 // last row), and the partial refactorisation after one sample's weights change.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -121,6 +122,24 @@ TEST_P(SchurSweep, FactorMatchesEigenLlt) {
   s.solve(x);
   const Eigen::Map<const Eigen::VectorXd> xv(x.data(), 6 * n), bv(b.data(), 6 * n);
   EXPECT_LT((dense * xv - bv).norm() / bv.norm(), 1e-9);
+}
+
+// solve_zmp_rows reads only rows 0 and 3 of the columns after the first: with NaN in their
+// other rows it gives the bits of solve() with +0 there, on decoupled and coupled rows and
+// either side of the junction.
+TEST_P(SchurSweep, ZmpRowsSolveReadsOnlyTheZmpRows) {
+  const int n = GetParam();
+  std::mt19937_64 rng(2500 + n);
+  BlockTridiagonalSchur s;
+  randomise(s, n, rng, 0.4);
+  ASSERT_TRUE(s.factor());
+  Matrix6X b = Matrix6X::Random(6, n), poisoned = b;
+  for (int i = 1; i < n; ++i)
+    for (const int r : {1, 2, 4, 5}) b(r, i) = 0.0, poisoned(r, i) = std::nan("");
+  s.solve(b);
+  s.solve_zmp_rows(poisoned);
+  EXPECT_TRUE(poisoned.allFinite());
+  EXPECT_EQ(std::memcmp(b.data(), poisoned.data(), sizeof(double) * b.size()), 0);
 }
 
 // Adding a bound (fixing a ZMP component: a rank-one downdate of S) and removing one

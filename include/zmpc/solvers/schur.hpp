@@ -75,6 +75,10 @@ class BlockTridiagonalSchur {
   int junction() const { return junction_[bank_]; }
   /// Solves S x = b in place, b holding one 6-vector per block row (6 x N).
   void solve(Eigen::Ref<Matrix6X> b) const;
+  /// solve() for a b whose columns after the first are zero but for their ZMP rows 0 and 3
+  /// (the first EQP pass of the active set, eq. 5.9): their other rows are not read, only
+  /// written. The same bits as solve() with those rows +0.
+  void solve_zmp_rows(Eigen::Ref<Matrix6X> b) const;
 
   /// Dense S and a factor F with F F^T = S, assembled from the blocks (tests only:
   /// allocates). F = T D^(1/2) with T the unit twisted factor and D^(1/2) the Cholesky
@@ -86,6 +90,8 @@ class BlockTridiagonalSchur {
   Matrix6 subdiagonal_block(int i) const;
 
  private:
+  template <bool kZmpRows>
+  void solve_impl(Eigen::Ref<Matrix6X> b) const;
   using Pair = Eigen::Array2d;  ///< one entry of the x axis' 3x3 block and of the y axis'
   /// A decoupled block row of S = K M K^T (eq. 5.6 rewritten: M = blockdiag(M_i), the
   /// pivots M_i = L_ii L_ii^T; K unit block lower bidiagonal, K_{i+1,i} = S_{i+1,i} M_i^-1

@@ -3,6 +3,8 @@ add_library(zmpc)
 add_library(zmpc::zmpc ALIAS zmpc)
 target_include_directories(zmpc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The library's internal headers (src/<layer>/*.hpp), as "layer/name.hpp".
+target_include_directories(zmpc PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zmpc PUBLIC Eigen3::Eigen PRIVATE zmpc_warnings
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:yaml-cpp>)
 install(TARGETS zmpc_warnings EXPORT zmpcTargets)

@@ -1,5 +1,7 @@
 #include "zmpc/model/problem.hpp"
 
+#include "model/problem_checks.hpp"
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -57,7 +59,16 @@ bool fail_footstep(ProblemError& e, int footstep, const char* field, double valu
   return false;
 }
 
-// shares_used: some sample names a footstep variable (else no share can be wrong).
+
+}  // namespace
+
+Vector2 FootstepVariable::world_shift(const Vector2& s) const {
+  const double cs = std::cos(theta), sn = std::sin(theta);
+  return {cs * s.x() - sn * s.y(), sn * s.x() + cs * s.y()};
+}
+
+namespace detail {
+
 bool check_footsteps(ProblemError& e, const Problem& p, const ProblemLimits& lim,
                      bool shares_used) {
   const int m = p.footstep_count();
@@ -101,75 +112,10 @@ bool check_footsteps(ProblemError& e, const Problem& p, const ProblemLimits& lim
   return true;
 }
 
-// The limits of sample_ok, clamped to the finite range [-DBL_MAX, DBL_MAX]: a comparison with
-// them is false for NaN and +-inf, so that no separate isfinite is needed, and for a finite
-// value it is the comparison with the limit itself (a NaN limit stays NaN: false).
-struct SampleLimits {
-  double min_T, max_T, min_h, max_h, max_abs, min_relative_b1;
-  explicit SampleLimits(const ProblemLimits& lim)
-      : min_T(std::max(lim.min_T, -DBL_MAX)), max_T(std::min(lim.max_T, DBL_MAX)),
-        min_h(std::max(lim.min_h, -DBL_MAX)), max_h(std::min(lim.max_h, DBL_MAX)),
-        max_abs(std::min(lim.max_abs_coordinate, DBL_MAX)),
-        min_relative_b1(lim.min_relative_b1) {}
-};
-
-// Every check of one preview sample below at once, without branches on the way (check_problem
-// runs inside every solve): true when the sample is valid. It only gates the named checks, so
-// it must never pass a sample that they would refuse.
-inline bool sample_ok(const PreviewSample& q, const SampleLimits& lim) {
-  const double m = lim.max_abs;
-  const double a = q.T * q.T * q.T / 6.0, b = q.h * q.T;  // as check_controllable
-  bool ok = (q.T >= lim.min_T) & (q.T <= lim.max_T);
-  ok &= (q.h >= lim.min_h) & (q.h <= lim.max_h);
-  ok &= std::abs(a - b) > lim.min_relative_b1 * std::max(a, b);
-  ok &= std::abs(q.theta) <= m;
-  for (int k = 0; k < 2; ++k) {
-    const double lo = q.zmp_min(k), hi = q.zmp_max(k);
-    ok &= std::abs(q.zmp_ref(k)) <= m;
-    ok &= (lo < -DBL_MAX) | (std::abs(lo) <= m);  // -inf or within range
-    ok &= (hi > DBL_MAX) | (std::abs(hi) <= m);   // +inf or within range
-    ok &= lo < hi;
-  }
-  return ok;
-}
-
-// Equal bits: every check of them has the same outcome.
-inline bool same_bits(double a, double b) {
-  std::uint64_t x, y;
-  std::memcpy(&x, &a, sizeof x);
-  std::memcpy(&y, &b, sizeof y);
-  return x == y;
-}
-
-// q has the T, h, theta and bounds of r (walks hold them over a step): then every check of
-// sample_ok but the reference's has r's outcome.
-inline bool same_shape(const PreviewSample& q, const PreviewSample& r) {
-  return same_bits(q.T, r.T) && same_bits(q.h, r.h) && same_bits(q.theta, r.theta) &&
-         same_bits(q.zmp_min.x(), r.zmp_min.x()) && same_bits(q.zmp_min.y(), r.zmp_min.y()) &&
-         same_bits(q.zmp_max.x(), r.zmp_max.x()) && same_bits(q.zmp_max.y(), r.zmp_max.y());
-}
-inline bool reference_ok(const PreviewSample& q, const SampleLimits& lim) {
-  return (std::abs(q.zmp_ref.x()) <= lim.max_abs) & (std::abs(q.zmp_ref.y()) <= lim.max_abs);
-}
-
-}  // namespace
-
-Vector2 FootstepVariable::world_shift(const Vector2& s) const {
-  const double cs = std::cos(theta), sn = std::sin(theta);
-  return {cs * s.x() - sn * s.y(), sn * s.x() + cs * s.y()};
-}
-
-ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
-  ProblemError e;
+bool check_head(ProblemError& e, const Problem& p, const ProblemLimits& lim) {
   const int n = p.size();
-  if (n == 0) {
-    fail(e, -1, "preview.size", 0.0, "the preview needs at least one sample");
-    return e;
-  }
-  if (n > lim.max_samples) {
-    fail(e, -1, "preview.size", n, "exceeds max_samples");
-    return e;
-  }
+  if (n == 0) return fail(e, -1, "preview.size", 0.0, "the preview needs at least one sample");
+  if (n > lim.max_samples) return fail(e, -1, "preview.size", n, "exceeds max_samples");
   const Weights& w = p.weights;
   const char* positive_weight = "must be positive (and at most max_weight)";
   if (!check_range(e, -1, "weights.zmp", w.zmp, 1e-300, lim.max_weight, positive_weight) ||
@@ -178,7 +124,7 @@ ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
       !check_range(e, -1, "weights.jerk", w.jerk, 1e-300, lim.max_weight, positive_weight) ||
       !check_range(e, -1, "weights.acceleration", w.acceleration, 0.0, lim.max_weight,
                    "must be non-negative (and at most max_weight)"))
-    return e;
+    return false;
 
   const InitialState& s = p.initial;
   if (!check_range(e, -1, "initial_state.h", s.h, lim.min_h, lim.max_h,
@@ -189,8 +135,17 @@ ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
       !check_coordinate(e, -1, "initial_state.velocity.y", s.velocity.y(), lim) ||
       !check_coordinate(e, -1, "initial_state.acceleration.x", s.acceleration.x(), lim) ||
       !check_coordinate(e, -1, "initial_state.acceleration.y", s.acceleration.y(), lim))
-    return e;
+    return false;
+  return true;
+}
 
+}  // namespace detail
+
+ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
+  using namespace detail;
+  ProblemError e;
+  const int n = p.size();
+  if (!check_head(e, p, lim)) return e;
   static const char* const min_names[2] = {"zmp_min.x", "zmp_min.y"};
   static const char* const max_names[2] = {"zmp_max.x", "zmp_max.y"};
   static const char* const ref_names[2] = {"zmp_ref.x", "zmp_ref.y"};
@@ -201,8 +156,7 @@ ProblemError check_problem(const Problem& p, const ProblemLimits& lim) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(i)];
     static_assert(kMaxFootstepsPerSample == 2);
     shares_used |= (q.footsteps[0].index != -1) | (q.footsteps[1].index != -1);
-    if (passed && same_shape(q, *passed) ? reference_ok(q, sample_limits)
-                                         : sample_ok(q, sample_limits)) {
+    if (sample_passes(q, passed, sample_limits)) {
       passed = &q;
       continue;
     }  // the checks below, only to name what is wrong

@@ -14,6 +14,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "model/problem_checks.hpp"
 #include "zmpc/solvers/schur.hpp"
 
 namespace zmpc {
@@ -137,7 +138,12 @@ struct ActiveSetSolver::Workspace {
 
   static int component(int axis) { return 3 * axis; }  // zbar_axis inside cbar
 
-  void load(const Problem& p);
+  // The samples of p, each checked as check_problem does (problem_checks.hpp) in the same
+  // pass: false if one fails (the rest is loaded all the same). Sets shares_used.
+  bool load(const Problem& p, const detail::SampleLimits& limits);
+  bool shares_used = false;  // some sample names a footstep variable
+  // The footstep variables and the samples' shares, once check_footsteps passed.
+  void load_footsteps(const Problem& p);
   void compute_offsets(const Eigen::Matrix2Xd& s_value, Eigen::Matrix2Xd& out) const;
   // G_k column c (shift component c = 2 i + axis) for sample k.
   Vector2 share_column(int k, int c) const;
@@ -204,7 +210,7 @@ struct ActiveSetSolver::Workspace {
   void write_solution();
 };
 
-void ActiveSetSolver::Workspace::load(const Problem& p) {
+bool ActiveSetSolver::Workspace::load(const Problem& p, const detail::SampleLimits& limits) {
   n = p.size();
   const Weights& w = p.weights;
   w_zmp = w.zmp, w_jerk = w.jerk;
@@ -219,10 +225,20 @@ void ActiveSetSolver::Workspace::load(const Problem& p) {
   double h_before = p.initial.h, T_last = NAN, h_last = NAN, h_before_last = NAN;
   SampleDynamics dynamics;
   const double inv_jerk = 1.0 / w.jerk;
+  bool valid = true, shares = false;
+  const PreviewSample* previous = nullptr;
   for (int k = 1; k <= n; ++k) {
     const PreviewSample& q = p.preview[static_cast<std::size_t>(k - 1)];
-    if (k == 1 || q.theta != theta) theta = q.theta, cs = std::cos(theta), sn = std::sin(theta);
-    if (!(q.T == T_last && q.h == h_last && h_before == h_before_last)) {
+    // The previous sample's T, h, theta and bounds (their bits): check_problem's decision
+    // for it (detail::sample_passes), and its theta and (but for h_{k-1}) dynamics again.
+    const bool repeat = previous && detail::same_shape(q, *previous);
+    valid &= repeat ? detail::reference_ok(q, limits) : detail::sample_ok(q, limits);
+    static_assert(kMaxFootstepsPerSample == 2);
+    shares |= (q.footsteps[0].index != -1) | (q.footsteps[1].index != -1);
+    previous = &q;
+    if (!repeat && (k == 1 || q.theta != theta))
+      theta = q.theta, cs = std::cos(theta), sn = std::sin(theta);
+    if (!((repeat || (q.T == T_last && q.h == h_last)) && h_before == h_before_last)) {
       dynamics = SampleDynamics::make(q.T, h_before, q.h);  // = p.dynamics(k - 1)
       T_last = q.T, h_last = q.h, h_before_last = h_before;
     }
@@ -237,6 +253,11 @@ void ActiveSetSolver::Workspace::load(const Problem& p) {
     st.cos_theta = cs, st.sin_theta = sn;
     st.d_jerk.setConstant(inv_jerk);
   }
+  shares_used = shares;
+  return valid;
+}
+
+void ActiveSetSolver::Workspace::load_footsteps(const Problem& p) {
   m = p.footstep_count();
   for (int i = 0; i < m; ++i) {
     const FootstepVariable& f = p.footsteps[static_cast<std::size_t>(i)];
@@ -1049,8 +1070,14 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
   ProblemLimits limits;
   limits.max_samples = w.capacity;
   limits.max_footsteps = w.footstep_capacity;
-  const ProblemError error = check_problem(problem, limits);
-  if (!error.ok) {
+  // check_problem in parts, its per-sample checks in load's pass (the same decisions); on
+  // any failure check_problem itself names the problem.
+  ProblemError error;
+  bool valid = detail::check_head(error, problem, limits) &&
+               w.load(problem, detail::SampleLimits(limits)) &&
+               detail::check_footsteps(error, problem, limits, w.shares_used);
+  if (!valid) valid = (error = check_problem(problem, limits)).ok;
+  if (!valid) {
     const bool capacity =
         problem.size() > w.capacity || problem.footstep_count() > w.footstep_capacity;
     std::snprintf(w.message, sizeof w.message, "%s%s", error.message,
@@ -1059,7 +1086,7 @@ SolveStatus ActiveSetSolver::solve(const Problem& problem, const ActiveSet& gues
     w.info.status = SolveStatus::invalid_problem;
     return w.info.status;
   }
-  w.load(problem);
+  w.load_footsteps(problem);
   if (guess_solution && guess_solution->size() == 0) guess_solution = nullptr;
   const double measure_bound =
       std::min(w.settings.refinement_tolerance, w.settings.accuracy_tolerance);

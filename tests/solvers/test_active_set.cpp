@@ -603,6 +603,47 @@ TEST(ActiveSet, BadInputIsAStatusWithAMessage) {
   EXPECT_THROW(ActiveSetSolver(5, bad), std::invalid_argument);
 }
 
+// The solver checks the samples in its own loading pass (src/model/problem_checks.hpp): it
+// refuses exactly what check_problem refuses, with check_problem's message, and a refused
+// problem loaded half-way leaves nothing behind: the next hot-started walk QP gives the bits
+// of a solver that never saw it. The bad values sit at the first sample, inside a run of
+// repeated samples (the repeat path), at a varying one and at the last one.
+TEST(ActiveSet, RefusesWhatCheckProblemRefusesAndForgetsIt) {
+  bench::WalkSetup setup = bench::paper_walk(3);
+  setup.samples = 25;
+  const bench::WalkSequence seq = bench::make_walk_sequence(setup);
+  const Problem& good = seq.qps[1].problem;
+  struct Bad {
+    int sample;
+    void (*corrupt)(PreviewSample&);
+  };
+  const Bad bads[] = {
+      {0, [](PreviewSample& q) { q.T = std::nan(""); }},
+      {5, [](PreviewSample& q) { q.zmp_ref.y() = INFINITY; }},
+      {5, [](PreviewSample& q) { q.h = -0.01; }},
+      {12, [](PreviewSample& q) { q.zmp_min.x() = q.zmp_max.x() + 1e-9; }},
+      {24, [](PreviewSample& q) { q.theta = 1e300; }},
+      {7, [](PreviewSample& q) { q.footsteps[0] = {0, 1.0}; }},  // names no footstep variable
+  };
+  for (const Bad& bad : bads) {
+    Problem p = good;
+    bad.corrupt(p.preview[static_cast<std::size_t>(bad.sample)]);
+    const ProblemError expected = check_problem(p);
+    ASSERT_FALSE(expected.ok) << bad.sample;
+    ActiveSetSolver fresh(25), used(25);
+    ASSERT_EQ(used.solve(seq.qps[0].problem), SolveStatus::solved);
+    ASSERT_EQ(fresh.solve(seq.qps[0].problem), SolveStatus::solved);
+    EXPECT_EQ(used.solve(p), SolveStatus::invalid_problem) << bad.sample;
+    EXPECT_EQ(std::string(used.info().message), std::string(expected.message)) << bad.sample;
+    const ActiveSet guess = fresh.active_set();  // the first QP's
+    ASSERT_EQ(fresh.solve(good, guess), SolveStatus::solved);
+    ASSERT_EQ(used.solve(good, guess), SolveStatus::solved);
+    EXPECT_EQ(used.solution().state, fresh.solution().state) << bad.sample;
+    EXPECT_EQ(used.solution().dynamics_multiplier, fresh.solution().dynamics_multiplier);
+    EXPECT_EQ(used.info().iterations, fresh.info().iterations);
+  }
+}
+
 TEST(ActiveSet, DeterministicResults) {
   test::RandomProblemOptions o;
   o.samples = 100;

@@ -1,13 +1,11 @@
 #include "zmpc/model/problem.hpp"
 
-#include "model/problem_checks.hpp"
-
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <cstring>
+#include <stdexcept>
+
+#include "model/problem_checks.hpp"
 
 namespace zmpc {
 namespace {
@@ -58,7 +56,6 @@ bool fail_footstep(ProblemError& e, int footstep, const char* field, double valu
                 value, what);
   return false;
 }
-
 
 }  // namespace
 

@@ -152,12 +152,25 @@ struct ActiveSetSolver::Workspace {
   }
   void set_stage_weights(int k);
   void feasible_start(const Solution* guess);
-  void fill_y(const Eigen::Matrix2Xd* offsets);
+  // Entry e = 2 (k - 1) + axis of y before the offsets (eq. 5.2): the rotated reference for a
+  // free component, the bound of a fixed one.
+  struct YSource {
+    const double* source[3];  // by BoundState: free (0) ref, lower (1), upper (2)
+    const BoundState* state;
+    double operator()(std::size_t e) const { return source[static_cast<int>(state[e])][e]; }
+  };
+  YSource y_source() const {
+    static_assert(static_cast<int>(BoundState::free) == 0 &&
+                  static_cast<int>(BoundState::lower) == 1 &&
+                  static_cast<int>(BoundState::upper) == 2);
+    return {{ref.data(), lower.data(), upper.data()}, working.state.data()};
+  }
+  void fill_y(const Eigen::Matrix2Xd& offsets);
   void fill_y_sensitivity(int c);
   // The EQP for the y in y_zmp: into (c, uu, lam); homogeneous: x0 = 0 (a sensitivity).
   // Returns the relative dynamics defect left; with measure false, NAN: the defect is
   // neither measured nor refined (measure_eqp does both later, if the solution is used).
-  // with_y: y_zmp is first made from the working set, as fill_y(nullptr), in the same pass.
+  // with_y: y_zmp is first made from the working set (no offsets), in the same pass.
   double solve_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam,
                    bool measure = true, bool with_y = false);
   double measure_eqp(Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam);
@@ -165,7 +178,7 @@ struct ActiveSetSolver::Workspace {
   double refine_eqp(bool homogeneous, Matrix6X& c, Eigen::Matrix2Xd& uu, Matrix6X& lam,
                     double defect);
   // The defect E y - e of v = y, u = 0 (the first pass of eq. 5.9) into r; with_y: y_zmp
-  // made first, as fill_y(nullptr).
+  // made first, from the working set (no offsets).
   void start_from_y(bool homogeneous, Matrix6X& r, bool with_y);
   bool solve_eqp_with_footsteps(double& defect);
   // v -= D E^T dlambda (dlambda in dl), then the dynamics defect of v into rhs, in one pass
@@ -372,17 +385,11 @@ void ActiveSetSolver::Workspace::feasible_start(const Solution* guess) {
 // y of eq. (5.2): the minimiser of the objective alone, fixed variables at their bounds;
 // with footstep variables both move by the offsets G_k s (eq. 7.1). Only the rotated ZMP
 // entries are nonzero.
-void ActiveSetSolver::Workspace::fill_y(const Eigen::Matrix2Xd* offsets) {
-  // By the BoundState of each component: free (0) the reference, lower (1), upper (2);
-  // working.state and the 2 x N matrices share the index 2 (k - 1) + axis.
-  static_assert(static_cast<int>(BoundState::free) == 0 &&
-                static_cast<int>(BoundState::lower) == 1 &&
-                static_cast<int>(BoundState::upper) == 2);
-  const double* source[3] = {ref.data(), lower.data(), upper.data()};
-  const BoundState* state = working.state.data();
+void ActiveSetSolver::Workspace::fill_y(const Eigen::Matrix2Xd& offsets) {
+  const YSource y_of = y_source();  // working.state and the 2 x N matrices share index e
   double* y = y_zmp.data();
   for (int e = 0; e < 2 * n; ++e)  // entry e: sample e / 2 + 1, axis e % 2
-    y[e] = source[static_cast<int>(state[e])][e] + (offsets ? offsets->data()[e] : 0.0);
+    y[e] = y_of(static_cast<std::size_t>(e)) + offsets.data()[e];
 }
 
 // The derivative of y in shift component c: G_k column c on both ZMP components, fixed or
@@ -461,14 +468,12 @@ void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& rr, bo
   const SampleDynamics& d0 = schur.stage(0).dynamics;
   const double* x = x0.data();
   if (!homogeneous) prev = rows(x, 0) + d0.T * rows(x, 1) + d0.a13 * rows(x, 2);
-  const double* source[3] = {ref.data(), lower.data(), upper.data()};  // as fill_y
-  const BoundState* state = working.state.data();
+  const YSource y_of = y_source();
   for (int k = 1; k <= n; ++k) {
     double* yk = y_zmp.col(k - 1).data();
-    if (with_y) {
+    if (with_y) {  // + 0.0: as with offsets of 0 (the same bits, -0 made +0)
       const std::size_t e = 2 * static_cast<std::size_t>(k - 1);
-      yk[0] = source[static_cast<int>(state[e])][e] + 0.0;
-      yk[1] = source[static_cast<int>(state[e + 1])][e + 1] + 0.0;
+      yk[0] = y_of(e) + 0.0, yk[1] = y_of(e + 1) + 0.0;
     }
     const Pair y = pair(yk);
     const Pair z = rotate(rot(0, k - 1), rot(1, k - 1), y);
@@ -490,7 +495,7 @@ void ActiveSetSolver::Workspace::start_from_y(bool homogeneous, Matrix6X& rr, bo
 // objective (eq. 7.6-7.7), M = mu I + sum w J^T J, positive definite. Results in cbar_next,
 // u_next, lambda, shift_next. Returns false when the reduced system breaks down.
 bool ActiveSetSolver::Workspace::solve_eqp_with_footsteps(double& defect) {
-  fill_y(&off);
+  fill_y(off);
   defect = solve_eqp(false, cbar_next, u_next, lambda);
   shift_next.leftCols(m) = shift.leftCols(m);
   int nf = 0;
